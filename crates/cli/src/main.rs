@@ -1,0 +1,52 @@
+//! The `hexadob` command. A thin binary: parsing, files, figures, reports and
+//! progress live here; every bit of control and simulation logic lives in the
+//! libraries.
+//!
+//! Exit codes: 0 success, 1 a run that failed (diverged, could not write its
+//! output), 2 bad input or usage. Errors are printed on stderr as one chain of
+//! messages, never as a backtrace.
+#![forbid(unsafe_code)]
+
+mod commands;
+mod exit;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Robust optimal attitude control for hexarotor MAVs (LQR + disturbance observer).
+#[derive(Debug, Parser)]
+#[command(name = "hexadob", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve the continuous algebraic Riccati equation for any linear model (JSON file).
+    Lqr(commands::lqr::LqrArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(exit::EXIT_BAD_INPUT)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Lqr(args) => commands::lqr::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(exit::code_for(&e))
+        }
+    }
+}

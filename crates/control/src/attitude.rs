@@ -1,0 +1,165 @@
+//! Attitude representations and Euler-rate kinematics.
+//!
+//! Roll, pitch and yaw η = (φ, θ, ψ) are z-y-x Euler angles: the body-to-inertial
+//! rotation is R = R_z(ψ)·R_y(θ)·R_x(φ) (eq. 1). From R,
+//!
+//! φ = atan2(R₃₂, R₃₃),  θ = −asin(R₃₁),  ψ = atan2(R₂₁, R₁₁).
+//!
+//! The Euler rates follow from the body rates Ω (eq. 2 written for η) as
+//! η̇ = W(η)·Ω with
+//!
+//! ```text
+//!        ⎡ 1   sφ·tθ    cφ·tθ  ⎤
+//! W(η) = ⎢ 0   cφ       −sφ    ⎥
+//!        ⎣ 0   sφ/cθ    cφ/cθ  ⎦
+//! ```
+//!
+//! W is singular at |θ| = π/2 (Remark 5); the controller needs |θ| bounded away
+//! from π/2 (Assumption 2). [`euler_rate_matrix`] therefore floors cos θ at
+//! cos(θ_max) and reports when |θ| exceeds θ_max, so that a vehicle near the
+//! singularity gets a finite, flagged command rather than garbage.
+
+use crate::Real;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// A measured attitude, as an attitude estimator delivers it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Attitude<T: Real> {
+    /// z-y-x Euler angles η = (φ, θ, ψ) in rad (eq. 1).
+    Euler {
+        /// Roll, pitch, yaw in rad.
+        eta_rad: Vector3<T>,
+    },
+    /// Unit quaternion of the body-to-inertial rotation; converted to η by
+    /// [`euler_zyx_from_quaternion`].
+    Quaternion {
+        /// Body-to-inertial rotation.
+        q_ib: UnitQuaternion<T>,
+    },
+}
+
+impl<T: Real> Attitude<T> {
+    /// The z-y-x Euler angles of this attitude, in rad.
+    pub fn eta_rad(&self) -> Vector3<T> {
+        match self {
+            Attitude::Euler { eta_rad } => *eta_rad,
+            Attitude::Quaternion { q_ib } => euler_zyx_from_quaternion(q_ib),
+        }
+    }
+}
+
+/// Eq. 1 read backwards: z-y-x Euler angles (φ, θ, ψ) of a body-to-inertial
+/// rotation, θ in [−π/2, π/2].
+///
+/// Only the five entries of R that the extraction needs are formed from the
+/// quaternion components; asin's argument is clamped to [−1, 1] so rounding
+/// cannot produce NaN.
+pub fn euler_zyx_from_quaternion<T: Real>(q_ib: &UnitQuaternion<T>) -> Vector3<T> {
+    let one = T::one();
+    let two = T::lit(2.0);
+    let (w, x, y, z) = (q_ib.w, q_ib.i, q_ib.j, q_ib.k);
+    let r11 = one - two * (y * y + z * z);
+    let r21 = two * (x * y + w * z);
+    let r31 = two * (x * z - w * y);
+    let r32 = two * (y * z + w * x);
+    let r33 = one - two * (x * x + y * y);
+    let s = if r31 > one {
+        one
+    } else if r31 < -one {
+        -one
+    } else {
+        r31
+    };
+    Vector3::new(r32.atan2(r33), -s.asin(), r21.atan2(r11))
+}
+
+/// Body-to-inertial unit quaternion of z-y-x Euler angles (eq. 1):
+/// q = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ).
+pub fn quaternion_from_euler_zyx<T: Real>(eta_rad: &Vector3<T>) -> UnitQuaternion<T> {
+    // nalgebra's from_euler_angles(roll, pitch, yaw) is exactly R_z(yaw) R_y(pitch) R_x(roll).
+    UnitQuaternion::from_euler_angles(eta_rad[0], eta_rad[1], eta_rad[2])
+}
+
+/// The Euler-rate matrix W(η) of η̇ = W(η)·Ω, with cos θ floored at
+/// `cos_theta_min` (> 0) to stay finite near the singularity of Remark 5.
+///
+/// Returns W and whether the floor was active (|θ| beyond the guard).
+pub fn euler_rate_matrix<T: Real>(eta_rad: &Vector3<T>, cos_theta_min: T) -> (Matrix3<T>, bool) {
+    let (sphi, cphi) = eta_rad[0].sin_cos();
+    let (stheta, ctheta_raw) = eta_rad[1].sin_cos();
+    let guarded = !(ctheta_raw >= cos_theta_min);
+    let ctheta = if guarded { cos_theta_min } else { ctheta_raw };
+    let ttheta = stheta / ctheta;
+    let zero = T::zero();
+    let w = Matrix3::new(
+        T::one(),
+        sphi * ttheta,
+        cphi * ttheta,
+        zero,
+        cphi,
+        -sphi,
+        zero,
+        sphi / ctheta,
+        cphi / ctheta,
+    );
+    (w, guarded)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn quaternion_round_trip_matches_euler_angles() {
+        let eta = Vector3::new(0.3_f64, -0.7, 2.5);
+        let q = quaternion_from_euler_zyx(&eta);
+        assert_relative_eq!(euler_zyx_from_quaternion(&q), eta, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn extraction_matches_rotation_matrix_of_eq1() {
+        let (phi, theta, psi): (f64, f64, f64) = (0.2, 0.4, -1.1);
+        let (s_f, c_f) = phi.sin_cos();
+        let (s_t, c_t) = theta.sin_cos();
+        let (s_p, c_p) = psi.sin_cos();
+        // Eq. 1 written out.
+        let r = Matrix3::new(
+            c_t * c_p,
+            s_f * s_t * c_p - c_f * s_p,
+            c_f * s_t * c_p + s_f * s_p,
+            c_t * s_p,
+            s_f * s_t * s_p + c_f * c_p,
+            c_f * s_t * s_p - s_f * c_p,
+            -s_t,
+            s_f * c_t,
+            c_f * c_t,
+        );
+        let q = quaternion_from_euler_zyx(&Vector3::new(phi, theta, psi));
+        assert_relative_eq!(q.to_rotation_matrix().into_inner(), r, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn w_maps_body_rates_to_euler_rates() {
+        // Differentiate eta along a rotation with constant body rate numerically.
+        let eta0 = Vector3::new(0.3_f64, 0.5, -0.2);
+        let omega = Vector3::new(0.4, -0.3, 0.8);
+        let q0 = quaternion_from_euler_zyx(&eta0);
+        let h = 1e-6;
+        let q1 = q0 * UnitQuaternion::from_scaled_axis(omega * h);
+        let eta_dot_fd = (euler_zyx_from_quaternion(&q1) - eta0) / h;
+        let (w, guarded) = euler_rate_matrix(&eta0, 1e-3);
+        assert!(!guarded);
+        assert_relative_eq!(w * omega, eta_dot_fd, epsilon = 1e-5);
+    }
+
+    #[test]
+    fn guard_keeps_w_finite_and_flags() {
+        let eta = Vector3::new(0.0_f64, core::f64::consts::FRAC_PI_2, 0.0);
+        let (w, guarded) = euler_rate_matrix(&eta, 0.05);
+        assert!(guarded);
+        assert!(w.iter().all(|x| x.is_finite()));
+        let (_, nan_guarded) = euler_rate_matrix(&Vector3::new(0.0, f64::NAN, 0.0), 0.05);
+        assert!(nan_guarded);
+    }
+}

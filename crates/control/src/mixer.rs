@@ -1,0 +1,483 @@
+//! Control allocation: airframe geometry → effectiveness matrix → rotor speeds.
+//!
+//! ## Effectiveness (eqs. 8–10)
+//! The inputs are in rotor-speed-squared units: u_T = Σ ω_i² (eq. 8) and
+//! u = (u_φ, u_θ, u_ψ) of eq. 10, so that J⁻¹τ = V·u (eq. 11). For a rotor
+//! at angle α_i from the body x-axis, with arm ρ_i·d and spin s_i = ±1,
+//!
+//! ```text
+//! [u_T; u_φ; u_θ; u_ψ] = M·ω²,  M_{·,i} = [1; ρ_i·sin α_i; ρ_i·cos α_i; s_i]   (4×6)
+//! ```
+//!
+//! The hexarotor of eq. 9 ([`RotorGeometry::hexarotor_eq9`]) has α = (−30°,
+//! −90°, −150°, 150°, 90°, 30°), ρ = 1 and s = (+, −, +, −, +, −), which
+//! reproduces eq. 10 row by row: rotors 2 and 5 on the y-axis carry the full
+//! arm in roll and none in pitch; rotors 1, 3, 4, 6 have d/2 in roll and
+//! d·√3/2 in pitch. [`effectiveness`] is a pure function of the geometry.
+//!
+//! ## Allocation
+//! The minimum-norm solution of M·ω² = v is ω² = M⁺·v with M⁺ = Mᵀ(MMᵀ)⁻¹. It
+//! is written as ω² = t + c·n, where t = M⁺·[0; u] carries the torques,
+//! n = M⁺·e_T is the collective direction (1/6 on every rotor for the
+//! hexarotor) and c = u_T.
+//!
+//! ## Saturation: torques first, thrust gives way
+//! Each ω_i² must lie in [ω_min², ω_max²]. As PX4's allocator and ArduPilot's
+//! motor mixers do, attitude authority has priority over collective thrust:
+//! 1. If the torques t fit inside the limits for some collective c, the
+//!    collective is moved to the nearest such c (`thrust_limited`); the torques
+//!    are delivered exactly.
+//! 2. If they do not, yaw (the weakest and least critical axis) is reduced
+//!    first, by the largest factor α ∈ [0, 1] that fits (`yaw_limited`).
+//! 3. If roll and pitch alone do not fit, they are scaled down together,
+//!    keeping their direction, and yaw is dropped (`roll_pitch_limited`).
+//!
+//! The feasibility of a torque vector t is linear in the scale: c exists iff
+//! maxᵢ (ω_min² − tᵢ)/nᵢ ≤ minⱼ (ω_max² − tⱼ)/nⱼ, i.e. one linear inequality
+//! per rotor pair, so every scale factor above is found in closed form from
+//! 36 pairs, without iteration. The rotors whose plain pseudo-inverse demand
+//! fell outside the limits are reported as a bit mask.
+
+use crate::error::SettingsError;
+use crate::Real;
+use nalgebra::{Matrix4, SMatrix, Vector3, Vector4};
+
+/// Number of rotors.
+pub const ROTORS: usize = 6;
+
+/// Rotor layout: angle of each arm from the body x-axis, arm length as a
+/// fraction of d, and spin direction (the sign of its yaw contribution).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorGeometry<T: Real> {
+    /// α_i, rad.
+    pub angle_rad: [T; ROTORS],
+    /// ρ_i: arm length of rotor i over d (1 for a regular hexarotor).
+    pub arm_ratio: [T; ROTORS],
+    /// s_i: +1 or −1, sign of the reaction torque Q_i in the yaw row of eq. 9.
+    pub spin: [T; ROTORS],
+}
+
+impl<T: Real> RotorGeometry<T> {
+    /// The layout of eq. 9 / eq. 10.
+    pub fn hexarotor_eq9() -> Self {
+        let deg = |x: f64| T::lit(x.to_radians());
+        Self {
+            angle_rad: [
+                deg(-30.0),
+                deg(-90.0),
+                deg(-150.0),
+                deg(150.0),
+                deg(90.0),
+                deg(30.0),
+            ],
+            arm_ratio: [T::one(); ROTORS],
+            spin: [
+                T::one(),
+                -T::one(),
+                T::one(),
+                -T::one(),
+                T::one(),
+                -T::one(),
+            ],
+        }
+    }
+}
+
+/// Eqs. 8 and 10: the effectiveness matrix M (4×6) mapping ω² to (u_T, u_φ, u_θ, u_ψ).
+pub fn effectiveness<T: Real>(geometry: &RotorGeometry<T>) -> SMatrix<T, 4, ROTORS> {
+    let mut m = SMatrix::<T, 4, ROTORS>::zeros();
+    for i in 0..ROTORS {
+        let (s, c) = geometry.angle_rad[i].sin_cos();
+        m[(0, i)] = T::one();
+        m[(1, i)] = geometry.arm_ratio[i] * s;
+        m[(2, i)] = geometry.arm_ratio[i] * c;
+        m[(3, i)] = geometry.spin[i];
+    }
+    m
+}
+
+/// Rotor speed limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MixerLimits<T: Real> {
+    /// ω_min, rad/s (≥ 0).
+    pub speed_min_rad_s: T,
+    /// ω_max, rad/s (> ω_min).
+    pub speed_max_rad_s: T,
+}
+
+impl<T: Real> MixerLimits<T> {
+    /// Checks 0 ≤ ω_min < ω_max, both finite.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        if !(self.speed_min_rad_s.is_finite() && self.speed_min_rad_s >= T::zero()) {
+            return Err(SettingsError::new(
+                "mixer.speed_min_rad_s",
+                "must be finite and non-negative",
+            ));
+        }
+        if !(self.speed_max_rad_s.is_finite() && self.speed_max_rad_s > self.speed_min_rad_s) {
+            return Err(SettingsError::new(
+                "mixer.speed_max_rad_s",
+                "must be finite and greater than speed_min_rad_s",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The outcome of one allocation. Never an error: limits are enforced and reported.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Allocation<T: Real> {
+    /// Commanded ω_i², rad²/s², inside [ω_min², ω_max²].
+    pub omega_sq: [T; ROTORS],
+    /// u_T that these rotor speeds produce (eq. 8).
+    pub u_t: T,
+    /// u that these rotor speeds produce (eq. 10): the input that reaches the vehicle.
+    pub u: Vector3<T>,
+    /// Bit i set: rotor i+1's unconstrained demand lay outside its limits.
+    pub saturated_rotors: u8,
+    /// The collective was moved away from the requested u_T.
+    pub thrust_limited: bool,
+    /// The yaw input was reduced.
+    pub yaw_limited: bool,
+    /// Roll and pitch inputs were scaled down.
+    pub roll_pitch_limited: bool,
+}
+
+/// Minimum-norm allocation with torque-priority desaturation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mixer<T: Real> {
+    m: SMatrix<T, 4, ROTORS>,
+    /// M⁺ (6×4).
+    m_pinv: SMatrix<T, ROTORS, 4>,
+    limits: MixerLimits<T>,
+    omega_sq_min: T,
+    omega_sq_max: T,
+}
+
+impl<T: Real> Mixer<T> {
+    /// Builds the mixer from a geometry and limits. Fails if the layout cannot
+    /// produce all four of (u_T, u_φ, u_θ, u_ψ) independently, or if the
+    /// collective direction does not load every rotor positively.
+    pub fn new(geometry: &RotorGeometry<T>, limits: MixerLimits<T>) -> Result<Self, SettingsError> {
+        limits.validate()?;
+        for i in 0..ROTORS {
+            if !(geometry.angle_rad[i].is_finite()
+                && geometry.arm_ratio[i].is_finite()
+                && geometry.arm_ratio[i] > T::zero())
+            {
+                return Err(SettingsError::at(
+                    "mixer.geometry",
+                    i,
+                    "needs a finite angle and a positive, finite arm ratio",
+                ));
+            }
+            if !(geometry.spin[i] == T::one() || geometry.spin[i] == -T::one()) {
+                return Err(SettingsError::at("mixer.geometry.spin", i, "must be +1 or -1"));
+            }
+        }
+        let m = effectiveness(geometry);
+        let mmt: Matrix4<T> = m * m.transpose();
+        let inv = mmt.try_inverse().ok_or(SettingsError::new(
+            "mixer.geometry",
+            "cannot produce thrust, roll, pitch and yaw independently (M has rank < 4)",
+        ))?;
+        let m_pinv = m.transpose() * inv;
+        // A singular M M^T may still invert in floating point; check M M+ = I.
+        let residual = (m * m_pinv - Matrix4::identity()).abs().max();
+        if !(residual < T::lit(1e-4)) {
+            return Err(SettingsError::new(
+                "mixer.geometry",
+                "cannot produce thrust, roll, pitch and yaw independently (M has rank < 4)",
+            ));
+        }
+        for i in 0..ROTORS {
+            if !(m_pinv[(i, 0)] > T::zero()) {
+                return Err(SettingsError::at(
+                    "mixer.geometry",
+                    i,
+                    "collective thrust must load every rotor positively",
+                ));
+            }
+        }
+        Ok(Self {
+            m,
+            m_pinv,
+            limits,
+            omega_sq_min: limits.speed_min_rad_s * limits.speed_min_rad_s,
+            omega_sq_max: limits.speed_max_rad_s * limits.speed_max_rad_s,
+        })
+    }
+
+    /// The effectiveness matrix M (4×6).
+    pub fn effectiveness(&self) -> &SMatrix<T, 4, ROTORS> {
+        &self.m
+    }
+
+    /// The pseudo-inverse M⁺ (6×4).
+    pub fn pseudo_inverse(&self) -> &SMatrix<T, ROTORS, 4> {
+        &self.m_pinv
+    }
+
+    /// The rotor speed limits.
+    pub fn limits(&self) -> &MixerLimits<T> {
+        &self.limits
+    }
+
+    /// Eqs. 8 and 10, forward: (u_T, u) produced by rotor speeds squared.
+    pub fn forward(&self, omega_sq: &[T; ROTORS]) -> (T, Vector3<T>) {
+        let w = SMatrix::<T, ROTORS, 1>::from_column_slice(omega_sq);
+        let v = self.m * w;
+        (v[0], Vector3::new(v[1], v[2], v[3]))
+    }
+
+    /// The plain minimum-norm allocation ω² = M⁺·(u_T, u), without limits.
+    pub fn unconstrained(&self, u_t: T, u: &Vector3<T>) -> [T; ROTORS] {
+        let w = self.m_pinv * Vector4::new(u_t, u[0], u[1], u[2]);
+        let mut out = [T::zero(); ROTORS];
+        out.copy_from_slice(w.as_slice());
+        out
+    }
+
+    /// Allocates (u_T, u) to the rotors within the limits, torques first.
+    /// Non-finite inputs are treated as zero.
+    pub fn allocate(&self, u_t: T, u: &Vector3<T>) -> Allocation<T> {
+        let finite = |x: T| if x.is_finite() { x } else { T::zero() };
+        let u_t = finite(u_t);
+        let u = u.map(finite);
+        let lo = self.omega_sq_min;
+        let hi = self.omega_sq_max;
+
+        let mut n = [T::zero(); ROTORS];
+        let mut rp = [T::zero(); ROTORS];
+        let mut yaw = [T::zero(); ROTORS];
+        let mut saturated_rotors = 0u8;
+        for i in 0..ROTORS {
+            n[i] = self.m_pinv[(i, 0)];
+            rp[i] = self.m_pinv[(i, 1)] * u[0] + self.m_pinv[(i, 2)] * u[1];
+            yaw[i] = self.m_pinv[(i, 3)] * u[2];
+            let demand = rp[i] + yaw[i] + n[i] * u_t;
+            if demand < lo || demand > hi {
+                saturated_rotors |= 1 << i;
+            }
+        }
+
+        // Torque scales: alpha on yaw, beta on roll/pitch.
+        let (mut alpha, mut beta) = (T::one(), T::one());
+        let mut yaw_limited = false;
+        let mut roll_pitch_limited = false;
+        let full = add(&rp, &yaw);
+        if !feasible(&full, &n, lo, hi) {
+            yaw_limited = true;
+            if feasible(&rp, &n, lo, hi) {
+                alpha = largest_feasible_scale(&rp, &yaw, &n, lo, hi);
+            } else {
+                alpha = T::zero();
+                roll_pitch_limited = true;
+                beta = largest_feasible_scale(&[T::zero(); ROTORS], &rp, &n, lo, hi);
+            }
+        }
+        let mut t = [T::zero(); ROTORS];
+        for i in 0..ROTORS {
+            t[i] = beta * rp[i] + alpha * yaw[i];
+        }
+        let (c_min, c_max) = collective_interval(&t, &n, lo, hi);
+        let c = if u_t < c_min {
+            c_min
+        } else if u_t > c_max {
+            c_max
+        } else {
+            u_t
+        };
+        // Only the collective moved if the torques were kept; compare with a
+        // tolerance so rounding in the interval does not raise the flag.
+        let tol = T::default_epsilon() * T::lit(64.0) * (hi + u_t.abs());
+        let thrust_limited = (c - u_t).abs() > tol;
+
+        let mut omega_sq = [T::zero(); ROTORS];
+        for i in 0..ROTORS {
+            let w = t[i] + c * n[i];
+            omega_sq[i] = if w < lo {
+                lo
+            } else if w > hi {
+                hi
+            } else {
+                w
+            };
+        }
+        let (u_t_out, u_out) = self.forward(&omega_sq);
+        Allocation {
+            omega_sq,
+            u_t: u_t_out,
+            u: u_out,
+            saturated_rotors,
+            thrust_limited,
+            yaw_limited,
+            roll_pitch_limited,
+        }
+    }
+}
+
+fn add<T: Real>(a: &[T; ROTORS], b: &[T; ROTORS]) -> [T; ROTORS] {
+    let mut out = *a;
+    for i in 0..ROTORS {
+        out[i] += b[i];
+    }
+    out
+}
+
+/// The interval of collectives c for which lo ≤ tᵢ + c·nᵢ ≤ hi on every rotor
+/// (empty when c_min > c_max).
+fn collective_interval<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) -> (T, T) {
+    let mut c_min = -T::max_value().unwrap_or_else(T::one);
+    let mut c_max = T::max_value().unwrap_or_else(T::one);
+    for i in 0..ROTORS {
+        let a = (lo - t[i]) / n[i];
+        let b = (hi - t[i]) / n[i];
+        if a > c_min {
+            c_min = a;
+        }
+        if b < c_max {
+            c_max = b;
+        }
+    }
+    (c_min, c_max)
+}
+
+fn feasible<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) -> bool {
+    let (c_min, c_max) = collective_interval(t, n, lo, hi);
+    c_min <= c_max
+}
+
+/// Largest s ∈ [0, 1] such that the torques `base + s·dir` fit, assuming `base` fits.
+///
+/// Feasibility is the set of pair conditions
+/// (lo − baseᵢ − s·dirᵢ)/nᵢ ≤ (hi − baseⱼ − s·dirⱼ)/nⱼ for all i, j,
+/// i.e. s·(dirⱼ/nⱼ − dirᵢ/nᵢ) ≤ (hi − baseⱼ)/nⱼ − (lo − baseᵢ)/nᵢ.
+fn largest_feasible_scale<T: Real>(
+    base: &[T; ROTORS],
+    dir: &[T; ROTORS],
+    n: &[T; ROTORS],
+    lo: T,
+    hi: T,
+) -> T {
+    let mut s = T::one();
+    for i in 0..ROTORS {
+        for j in 0..ROTORS {
+            let slope = dir[j] / n[j] - dir[i] / n[i];
+            if slope > T::zero() {
+                let room = (hi - base[j]) / n[j] - (lo - base[i]) / n[i];
+                let limit = if room > T::zero() { room / slope } else { T::zero() };
+                if limit < s {
+                    s = limit;
+                }
+            }
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mixer() -> Mixer<f64> {
+        Mixer::new(
+            &RotorGeometry::hexarotor_eq9(),
+            MixerLimits {
+                speed_min_rad_s: 1000.0,
+                speed_max_rad_s: 4000.0,
+            },
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn effectiveness_is_eq10_row_by_row() {
+        let m = effectiveness(&RotorGeometry::<f64>::hexarotor_eq9());
+        let h = 3f64.sqrt() / 2.0;
+        let expected = SMatrix::<f64, 4, 6>::from_row_slice(&[
+            1.0, 1.0, 1.0, 1.0, 1.0, 1.0, // eq. 8
+            -0.5, -1.0, -0.5, 0.5, 1.0, 0.5, // u_phi: (w5-w2) + (w6+w4-w3-w1)/2
+            h, 0.0, -h, -h, 0.0, h, // u_theta: (w1+w6-w4-w3) sqrt3/2
+            1.0, -1.0, 1.0, -1.0, 1.0, -1.0, // u_psi
+        ]);
+        assert!((m - expected).abs().max() < 1e-15);
+    }
+
+    #[test]
+    fn hexarotor_pseudo_inverse_has_closed_form() {
+        // Rows of M are orthogonal with squared norms (6, 3, 3, 6): M+ = M^T diag(1/6, 1/3, 1/3, 1/6).
+        let mx = mixer();
+        let m = *mx.effectiveness();
+        let d = Matrix4::from_diagonal(&Vector4::new(1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0));
+        assert!((mx.pseudo_inverse() - m.transpose() * d).abs().max() < 1e-14);
+    }
+
+    #[test]
+    fn torque_is_kept_and_thrust_gives_way() {
+        let mx = mixer();
+        // Hover near the top of the range: full torque doesn't fit at this collective.
+        let u_t = 6.0 * 3900.0_f64.powi(2);
+        let u = Vector3::new(4.0e6, -2.0e6, 1.0e6);
+        let a = mx.allocate(u_t, &u);
+        assert!(a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited, "{a:?}");
+        assert!((a.u - u).norm() < 1e-6 * u.norm());
+        assert!(a.u_t < u_t);
+        assert!(a.saturated_rotors != 0);
+        for w in a.omega_sq {
+            assert!((1.0e6..=1.6e7).contains(&w));
+        }
+    }
+
+    #[test]
+    fn yaw_gives_way_before_roll_and_pitch() {
+        let mx = mixer();
+        let u_t = 6.0 * 2500.0_f64.powi(2);
+        // Span of omega^2 is 1.5e7; roll/pitch need most of it, yaw asks too much.
+        let u = Vector3::new(1.0e7, 0.0, 3.0e7);
+        let a = mx.allocate(u_t, &u);
+        assert!(a.yaw_limited && !a.roll_pitch_limited);
+        assert!((a.u[0] - u[0]).abs() < 1e-6 * u[0]);
+        assert!(a.u[2] > 0.0 && a.u[2] < u[2]);
+        // The yaw that was kept is the largest that fits: a little more does not.
+        let (lo, hi) = (1.0e6, 1.6e7);
+        let max_w = a.omega_sq.iter().cloned().fold(f64::MIN, f64::max);
+        let min_w = a.omega_sq.iter().cloned().fold(f64::MAX, f64::min);
+        assert!((max_w - hi).abs() < 1.0 && (min_w - lo).abs() < 1.0);
+    }
+
+    #[test]
+    fn roll_pitch_scaled_keeping_direction_when_hopeless() {
+        let mx = mixer();
+        let u = Vector3::new(4.0e7, -3.0e7, 1.0e7);
+        let a = mx.allocate(6.0 * 2500.0_f64.powi(2), &u);
+        assert!(a.roll_pitch_limited && a.yaw_limited);
+        let ratio = a.u[0] / a.u[1];
+        assert!((ratio - u[0] / u[1]).abs() < 1e-9);
+        assert!(a.u[2].abs() < 1e-3);
+    }
+
+    #[test]
+    fn rank_deficient_geometry_is_rejected() {
+        let mut g = RotorGeometry::<f64>::hexarotor_eq9();
+        g.spin = [1.0; 6]; // no yaw authority
+        let e = Mixer::new(
+            &g,
+            MixerLimits {
+                speed_min_rad_s: 0.0,
+                speed_max_rad_s: 1.0,
+            },
+        )
+        .unwrap_err();
+        assert_eq!(e.field, "mixer.geometry");
+        let e = Mixer::new(
+            &RotorGeometry::<f64>::hexarotor_eq9(),
+            MixerLimits {
+                speed_min_rad_s: 5.0,
+                speed_max_rad_s: 4.0,
+            },
+        )
+        .unwrap_err();
+        assert_eq!(e.field, "mixer.speed_max_rad_s");
+    }
+}

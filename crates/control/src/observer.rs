@@ -1,0 +1,237 @@
+//! The disturbance observer (eqs. 26–34).
+//!
+//! From eq. 17 the total disturbance is Δ = (V^N)⁻¹·ẍ1 − u (eq. 26). It is
+//! not measurable (ẍ1 would need differentiating twice), so the observer
+//! estimates its low-pass filtered version Δ̂ = G(s)·Δ with, per axis,
+//!
+//! G(s) = g² / (s + g)²  (eq. 29),
+//!
+//! which is realised without differentiators by two states per axis
+//! (eqs. 31, 32, 34):
+//!
+//! ```text
+//! q̇1 = −g·q1 − g²·x1 + V^N·u        (eq. 31, A_q1 = −g, B_q1 = [−g², V^N])
+//! q̇2 = −g·q2 + 2g·x1 + q1           (eq. 32, A_q2 = −g, B_q2 = [2g, 1])
+//! u_dist = λ·(V^N)⁻¹·(x1 − q2),  λ = −g²   (eq. 33)
+//! Δ̂ = −u_dist                        (eq. 30)
+//! ```
+//!
+//! Indeed x1 − q2 = (s²·x1 − V^N·u)/(s + g)², so −u_dist = G(s)·((V^N)⁻¹·s²·x1 − u).
+//! All matrices are diagonal, so the code works per axis on 3-vectors.
+//!
+//! `u` must be the input that actually reached the actuators (after mixer
+//! saturation): the observer then attributes the missing input to Δ only as
+//! far as it really acts on the vehicle, and does not wind up (PAPER-NOTES).
+//! The states are stepped by one of the discretisations of Remark 8
+//! ([`Discretization`]).
+
+use crate::error::{check_positive, SettingsError};
+use crate::integrators::{Discretization, Integrator, OdeState};
+use crate::Real;
+use nalgebra::Vector3;
+
+/// Settings of the disturbance observer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObserverSettings<T: Real> {
+    /// Bandwidths g = (g_φ, g_θ, g_ψ) of G(s) (eq. 29), rad/s, positive.
+    /// Table 2: (1, 2, 5).
+    pub g_obs_rad_s: Vector3<T>,
+    /// Diagonal of V^N (eq. 11), rad/s² per rad²/s², positive.
+    pub v_nominal: Vector3<T>,
+    /// Discretisation of eqs. 31–32 (Remark 8). Default: RK4.
+    pub discretization: Discretization,
+    /// When false the compensation input is zero and the estimate is still
+    /// tracked, so LQR-only runs use the same code path (eq. 18 with u_dist = 0).
+    pub enabled: bool,
+}
+
+impl<T: Real> ObserverSettings<T> {
+    /// Checks that the bandwidths and V^N are positive and finite.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        check_positive("observer.g_obs_rad_s", &self.g_obs_rad_s)?;
+        check_positive("observer.v_nominal", &self.v_nominal)
+    }
+}
+
+/// The observer states q1, q2 (eqs. 31, 32).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObserverState<T: Real> {
+    /// q1 (eq. 31).
+    pub q1: Vector3<T>,
+    /// q2 (eq. 32).
+    pub q2: Vector3<T>,
+}
+
+impl<T: Real> OdeState<T> for ObserverState<T> {
+    #[inline(always)]
+    fn axpy(&self, h: T, dx: &Self) -> Self {
+        Self {
+            q1: self.q1 + dx.q1 * h,
+            q2: self.q2 + dx.q2 * h,
+        }
+    }
+}
+
+/// The disturbance observer of eqs. 31–34, with its discretisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DisturbanceObserver<T: Real> {
+    settings: ObserverSettings<T>,
+    /// g² per axis.
+    g_sq: Vector3<T>,
+    /// g²/V^N per axis: the magnitude of λ·(V^N)⁻¹.
+    g_sq_over_v: Vector3<T>,
+    state: ObserverState<T>,
+    integrator: Integrator<T, ObserverState<T>>,
+}
+
+impl<T: Real> DisturbanceObserver<T> {
+    /// A new observer with q1 = q2 = 0.
+    pub fn new(settings: ObserverSettings<T>) -> Result<Self, SettingsError> {
+        settings.validate()?;
+        let g_sq = settings.g_obs_rad_s.component_mul(&settings.g_obs_rad_s);
+        Ok(Self {
+            settings,
+            g_sq,
+            g_sq_over_v: g_sq.component_div(&settings.v_nominal),
+            state: ObserverState {
+                q1: Vector3::zeros(),
+                q2: Vector3::zeros(),
+            },
+            integrator: Integrator::new(settings.discretization),
+        })
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &ObserverSettings<T> {
+        &self.settings
+    }
+
+    /// The states q1, q2.
+    pub fn state(&self) -> &ObserverState<T> {
+        &self.state
+    }
+
+    /// Sets q1 = q2 = 0 (the paper's initial condition) and clears the AB2 history.
+    pub fn reset(&mut self) {
+        self.state = ObserverState {
+            q1: Vector3::zeros(),
+            q2: Vector3::zeros(),
+        };
+        self.integrator.reset();
+    }
+
+    /// Bumpless start: chooses q1, q2 so that Δ̂ = 0 and dΔ̂/dt = 0 at the
+    /// current error (x1, x2): q2 = x1 and q̇2 = x2, i.e. q1 = x2 − g·x1.
+    /// Without it a non-zero initial error x1(0) enters Δ̂ as a step of
+    /// g²·x1(0)/V^N, a large kick.
+    pub fn reset_bumpless(&mut self, x1: &Vector3<T>, x2: &Vector3<T>) {
+        self.state = ObserverState {
+            q1: x2 - self.settings.g_obs_rad_s.component_mul(x1),
+            q2: *x1,
+        };
+        self.integrator.reset();
+    }
+
+    /// Eq. 33: the compensation input u_dist = λ·(V^N)⁻¹·(x1 − q2), rad²/s².
+    /// Zero when the observer is disabled.
+    #[inline]
+    pub fn compensation(&self, x1: &Vector3<T>) -> Vector3<T> {
+        if self.settings.enabled {
+            -self.estimate(x1)
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// Eq. 30: the estimate Δ̂ = G(s)·Δ = g²·(V^N)⁻¹·(x1 − q2), in the units of u.
+    /// Tracked whether or not the compensation is enabled.
+    #[inline]
+    pub fn estimate(&self, x1: &Vector3<T>) -> Vector3<T> {
+        self.g_sq_over_v.component_mul(&(x1 - self.state.q2))
+    }
+
+    /// The right-hand side of eqs. 31–32 for held inputs x1 and u.
+    #[inline(always)]
+    fn derivative(&self, s: &ObserverState<T>, x1: &Vector3<T>, u: &Vector3<T>) -> ObserverState<T> {
+        let g = &self.settings.g_obs_rad_s;
+        let two = T::lit(2.0);
+        ObserverState {
+            q1: -g.component_mul(&s.q1) - self.g_sq.component_mul(x1)
+                + self.settings.v_nominal.component_mul(u),
+            q2: -g.component_mul(&s.q2) + g.component_mul(x1) * two + s.q1,
+        }
+    }
+
+    /// Advances q1, q2 over `h_s` seconds with x1 and the applied input
+    /// `u_applied` held (eqs. 31–32, stepped as [`ObserverSettings::discretization`]).
+    #[inline]
+    pub fn update(&mut self, x1: &Vector3<T>, u_applied: &Vector3<T>, h_s: T) {
+        let mut integrator = self.integrator;
+        let next = integrator.step(&self.state, h_s, |s| self.derivative(s, x1, u_applied));
+        self.integrator = integrator;
+        self.state = next;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn observer(method: Discretization, g: f64, v: f64) -> DisturbanceObserver<f64> {
+        DisturbanceObserver::new(ObserverSettings {
+            g_obs_rad_s: Vector3::repeat(g),
+            v_nominal: Vector3::repeat(v),
+            discretization: method,
+            enabled: true,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn compensation_is_minus_estimate_and_zero_when_disabled() {
+        let mut obs = observer(Discretization::Euler, 2.0, 0.5);
+        obs.update(&Vector3::new(0.1, 0.0, 0.0), &Vector3::new(1.0, 2.0, 3.0), 0.01);
+        let x1 = Vector3::new(0.2, -0.1, 0.05);
+        assert_eq!(obs.compensation(&x1), -obs.estimate(&x1));
+        // eq. 33 written out: lambda V^-1 (x1 - q2)
+        let expected = -(x1 - obs.state().q2) * (4.0 / 0.5);
+        assert!((obs.compensation(&x1) - expected).norm() < 1e-12);
+        let mut s = *obs.settings();
+        s.enabled = false;
+        let off = DisturbanceObserver::new(s).unwrap();
+        assert_eq!(off.compensation(&x1), Vector3::zeros());
+    }
+
+    #[test]
+    fn bumpless_start_gives_zero_estimate() {
+        let mut obs = observer(Discretization::RungeKutta4, 3.0, 2.0);
+        let x1 = Vector3::new(-0.0174, 0.0174, 0.0);
+        obs.reset_bumpless(&x1, &Vector3::zeros());
+        assert_eq!(obs.estimate(&x1), Vector3::zeros());
+        // With x1 constant and u = 0 (a vehicle at rest) the estimate stays zero.
+        for _ in 0..100 {
+            obs.update(&x1, &Vector3::zeros(), 0.01);
+        }
+        assert!(obs.estimate(&x1).norm() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_settings_name_their_field() {
+        let e = DisturbanceObserver::new(ObserverSettings {
+            g_obs_rad_s: Vector3::new(1.0, 0.0, 5.0),
+            v_nominal: Vector3::repeat(1.0),
+            discretization: Discretization::Euler,
+            enabled: true,
+        })
+        .unwrap_err();
+        assert_eq!((e.field, e.index), ("observer.g_obs_rad_s", Some(1)));
+        let e = DisturbanceObserver::new(ObserverSettings {
+            g_obs_rad_s: Vector3::repeat(1.0),
+            v_nominal: Vector3::new(1.0, 1.0, f64::INFINITY),
+            discretization: Discretization::Euler,
+            enabled: true,
+        })
+        .unwrap_err();
+        assert_eq!((e.field, e.index), ("observer.v_nominal", Some(2)));
+    }
+}

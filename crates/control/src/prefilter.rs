@@ -1,0 +1,193 @@
+//! The reference prefilter of eq. 47: r(s) = p(s)/(τs + 1)² per axis.
+//!
+//! The paper filters square waves p through 1/(s + 1)², i.e. τ = 1 s. With
+//! a = −1/τ the filter is the critically damped second-order system
+//!
+//! ```text
+//! d/dt [r, ṙ]ᵀ = [[0, 1], [−a², 2a]]·[r, ṙ]ᵀ + [0, a²]ᵀ·p,
+//! r̈ = a²·(p − r) + 2a·ṙ.
+//! ```
+//!
+//! It is stepped exactly for p held over the step (zero-order hold), not by
+//! Euler: with e = exp(a·h),
+//!
+//! ```text
+//! Φ(h) = e·[[1 − a·h, h], [−a²·h, 1 + a·h]],   Γ(h) = (I − Φ(h))·[1, 0]ᵀ,
+//! ```
+//!
+//! (the fixed point of a constant p is r = p, ṙ = 0, which fixes Γ). The
+//! coefficients are cached for the last step size used.
+
+use crate::error::{check_positive, SettingsError};
+use crate::Real;
+use nalgebra::Vector3;
+
+/// The reference and its first two derivatives at one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilteredReference<T: Real> {
+    /// r, rad.
+    pub r_rad: Vector3<T>,
+    /// ṙ, rad/s.
+    pub r_dot_rad_s: Vector3<T>,
+    /// r̈, rad/s².
+    pub r_ddot_rad_s2: Vector3<T>,
+}
+
+/// Exact-discretisation coefficients of one axis for one step size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Coefficients<T: Real> {
+    phi11: Vector3<T>,
+    phi12: Vector3<T>,
+    phi21: Vector3<T>,
+    phi22: Vector3<T>,
+}
+
+/// Three independent critically damped reference filters (eq. 47).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Prefilter<T: Real> {
+    tau_s: Vector3<T>,
+    r_rad: Vector3<T>,
+    r_dot_rad_s: Vector3<T>,
+    cached_h_s: T,
+    coeffs: Coefficients<T>,
+}
+
+impl<T: Real> Prefilter<T> {
+    /// A filter at rest (r = ṙ = 0) with time constants `tau_s` (s, positive;
+    /// eq. 47 uses 1 s on every axis).
+    pub fn new(tau_s: Vector3<T>) -> Result<Self, SettingsError> {
+        check_positive("prefilter.time_constant_s", &tau_s)?;
+        let zero = Vector3::zeros();
+        Ok(Self {
+            tau_s,
+            r_rad: zero,
+            r_dot_rad_s: zero,
+            cached_h_s: -T::one(),
+            coeffs: Coefficients {
+                phi11: zero,
+                phi12: zero,
+                phi21: zero,
+                phi22: zero,
+            },
+        })
+    }
+
+    /// The time constants τ, s.
+    pub fn time_constant_s(&self) -> &Vector3<T> {
+        &self.tau_s
+    }
+
+    /// Sets the filter state (e.g. r = current attitude, ṙ = 0 on arming).
+    pub fn reset(&mut self, r_rad: Vector3<T>, r_dot_rad_s: Vector3<T>) {
+        self.r_rad = r_rad;
+        self.r_dot_rad_s = r_dot_rad_s;
+    }
+
+    /// The output (r, ṙ, r̈) at the current sample for input `p_rad`.
+    pub fn output(&self, p_rad: &Vector3<T>) -> FilteredReference<T> {
+        let two = T::lit(2.0);
+        let mut r_ddot = Vector3::zeros();
+        for i in 0..3 {
+            let a = -T::one() / self.tau_s[i];
+            r_ddot[i] = a * a * (p_rad[i] - self.r_rad[i]) + two * a * self.r_dot_rad_s[i];
+        }
+        FilteredReference {
+            r_rad: self.r_rad,
+            r_dot_rad_s: self.r_dot_rad_s,
+            r_ddot_rad_s2: r_ddot,
+        }
+    }
+
+    /// Returns the output at the current sample, then advances the state
+    /// exactly over `h_s` with `p_rad` held. A non-positive or non-finite
+    /// `h_s` leaves the state unchanged.
+    pub fn step(&mut self, p_rad: &Vector3<T>, h_s: T) -> FilteredReference<T> {
+        let out = self.output(p_rad);
+        if !(h_s > T::zero() && h_s.is_finite()) {
+            return out;
+        }
+        if h_s != self.cached_h_s {
+            self.coeffs = Self::coefficients(&self.tau_s, h_s);
+            self.cached_h_s = h_s;
+        }
+        let c = &self.coeffs;
+        for i in 0..3 {
+            // Shift to the fixed point (p, 0): x - x* evolves by Phi alone.
+            let dr = self.r_rad[i] - p_rad[i];
+            let dv = self.r_dot_rad_s[i];
+            self.r_rad[i] = p_rad[i] + c.phi11[i] * dr + c.phi12[i] * dv;
+            self.r_dot_rad_s[i] = c.phi21[i] * dr + c.phi22[i] * dv;
+        }
+        out
+    }
+
+    fn coefficients(tau_s: &Vector3<T>, h: T) -> Coefficients<T> {
+        let mut c = Coefficients {
+            phi11: Vector3::zeros(),
+            phi12: Vector3::zeros(),
+            phi21: Vector3::zeros(),
+            phi22: Vector3::zeros(),
+        };
+        for i in 0..3 {
+            let a = -T::one() / tau_s[i];
+            let e = (a * h).exp();
+            c.phi11[i] = e * (T::one() - a * h);
+            c.phi12[i] = e * h;
+            c.phi21[i] = -(a * a) * h * e;
+            c.phi22[i] = e * (T::one() + a * h);
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Closed-form unit-step response of 1/(τs+1)²: 1 − (1 + t/τ)·e^(−t/τ).
+    fn step_response(t: f64, tau: f64) -> (f64, f64, f64) {
+        let e = (-t / tau).exp();
+        let r = 1.0 - (1.0 + t / tau) * e;
+        let r_dot = t / (tau * tau) * e;
+        let r_ddot = (1.0 - t / tau) / (tau * tau) * e;
+        (r, r_dot, r_ddot)
+    }
+
+    #[test]
+    fn matches_closed_form_step_response_to_rounding() {
+        let tau = Vector3::new(1.0, 0.5, 2.0);
+        let mut f = Prefilter::new(tau).unwrap();
+        let p = Vector3::repeat(1.0);
+        let h = 0.01;
+        for k in 0..=1000 {
+            let t = k as f64 * h;
+            let out = f.step(&p, h);
+            for i in 0..3 {
+                let (r, rd, rdd) = step_response(t, tau[i]);
+                assert!((out.r_rad[i] - r).abs() < 1e-12, "r at t={t}");
+                assert!((out.r_dot_rad_s[i] - rd).abs() < 1e-12, "r_dot at t={t}");
+                assert!((out.r_ddot_rad_s2[i] - rdd).abs() < 1e-11, "r_ddot at t={t}");
+            }
+        }
+    }
+
+    #[test]
+    fn exact_whatever_the_step_size() {
+        // Exactness means two steps of h equal one step of 2h for held p.
+        let mut a = Prefilter::new(Vector3::repeat(1.0)).unwrap();
+        let mut b = a;
+        let p = Vector3::new(0.3, -0.2, 0.5);
+        a.step(&p, 0.2);
+        a.step(&p, 0.2);
+        b.step(&p, 0.4);
+        let (oa, ob) = (a.output(&p), b.output(&p));
+        assert!((oa.r_rad - ob.r_rad).norm() < 1e-15);
+        assert!((oa.r_dot_rad_s - ob.r_dot_rad_s).norm() < 1e-15);
+    }
+
+    #[test]
+    fn rejects_non_positive_time_constant() {
+        let e = Prefilter::new(Vector3::new(1.0, 0.0, 1.0)).unwrap_err();
+        assert_eq!((e.field, e.index), ("prefilter.time_constant_s", Some(1)));
+    }
+}
