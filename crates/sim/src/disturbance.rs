@@ -1,0 +1,590 @@
+//! The external disturbance w(t) of eqs. 4, 13 and 48, as a sum of components
+//! that can be evaluated at any time (RK4 stages call it between samples).
+//!
+//! | component | w(t) per axis j |
+//! |---|---|
+//! | `sine` | A_j·sin(ω_j·t + φ_j); eq. 48 is A = (70, 60, 5000), ω = (1.2, 1.2, 0.5) rad/s, φ = 0 |
+//! | `constant` | c_j |
+//! | `step` | 0 for t < t_step, c_j for t ≥ t_step |
+//! | `gust` | first-order Gauss–Markov (Dryden-style) coloured noise, exact discretisation x_{k+1} = e^{−h/τ_j}·x_k + σ_j·√(1 − e^{−2h/τ_j})·n_k, x_0 ~ N(0, σ_j²), linearly interpolated |
+//! | `series` | a time series, linearly interpolated, held at its ends |
+//!
+//! Where w enters (PAPER-NOTES, "Units of w(t)"): with [`Entry::Input`] (the
+//! default and the paper presets) w is added to the attitude input before the
+//! true input gain, the plant sees V·(u + w) and w is in rad²/s²; with
+//! [`Entry::Torque`] w is a body torque in N·m as eq. 13 reads (J⁻¹w). Eq. 13
+//! taken literally puts 70 N·m on J_xx = 0.0358 kg·m² (≈ 2000 rad/s²), far
+//! beyond the rotors; the paper's Fig. 15 (Δ̂ ≈ w) only holds for `input`.
+//! This module only produces the numbers; the caller applies them.
+
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{
+    require_each, require_finite, require_non_negative, require_positive, SimError,
+};
+
+/// Most samples a single gust component may hold per axis (bounds memory: 10⁷ samples ≈ 80 MB per axis).
+pub const MAX_GUST_SAMPLES: usize = 10_000_000;
+
+/// Where the disturbance enters the plant (PAPER-NOTES, "Units of w(t)").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Entry {
+    /// Added to the attitude input u before the true input gain: the plant sees V·(u + w); w in rad²/s².
+    #[default]
+    Input,
+    /// Added as a body torque, eq. 13 literally (J⁻¹w in Ω̇); w in N·m.
+    Torque,
+}
+
+/// One sinusoid per axis, `[[disturbance.sine]]`.
+///
+/// TOML keys: `amplitude` (required; rad²/s² or N·m per [`Entry`]),
+/// `frequency_rad_s` (required), `phase_rad` (default [0, 0, 0]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineSpec {
+    /// Amplitude A per axis (φ, θ, ψ), in the units of the entry point.
+    pub amplitude: [f64; 3],
+    /// Angular frequency ω per axis, rad/s.
+    pub frequency_rad_s: [f64; 3],
+    /// Phase φ per axis, rad (default 0).
+    #[serde(default)]
+    pub phase_rad: [f64; 3],
+}
+
+impl SineSpec {
+    /// Eq. 48: w = (70 sin 1.2t, 60 sin 1.2t, 5000 sin 0.5t).
+    pub fn eq48() -> Self {
+        Self {
+            amplitude: [70.0, 60.0, 5000.0],
+            frequency_rad_s: [1.2, 1.2, 0.5],
+            phase_rad: [0.0; 3],
+        }
+    }
+
+    /// The value A·sin(ω·t + φ) per axis.
+    pub fn value(&self, t_s: f64) -> Vector3<f64> {
+        Vector3::from_fn(|j, _| {
+            self.amplitude[j] * (self.frequency_rad_s[j] * t_s + self.phase_rad[j]).sin()
+        })
+    }
+
+    fn validate_at(&self, prefix: &str) -> Result<(), SimError> {
+        require_each(
+            &format!("{prefix}.amplitude"),
+            &self.amplitude,
+            require_finite,
+        )?;
+        require_each(
+            &format!("{prefix}.frequency_rad_s"),
+            &self.frequency_rad_s,
+            require_finite,
+        )?;
+        require_each(
+            &format!("{prefix}.phase_rad"),
+            &self.phase_rad,
+            require_finite,
+        )
+    }
+}
+
+/// A constant per axis, `[[disturbance.constant]]`. TOML key: `value` (required).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstantSpec {
+    /// The constant per axis, in the units of the entry point.
+    pub value: [f64; 3],
+}
+
+/// A step per axis, `[[disturbance.step]]`: 0 before `time_s`, `value` from `time_s` on.
+/// TOML keys: `time_s`, `value` (both required).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepSpec {
+    /// Time of the step, s.
+    pub time_s: f64,
+    /// Value after the step per axis, in the units of the entry point.
+    pub value: [f64; 3],
+}
+
+impl StepSpec {
+    /// 0 for t < `time_s`, `value` for t ≥ `time_s`.
+    pub fn value(&self, t_s: f64) -> Vector3<f64> {
+        if t_s >= self.time_s {
+            Vector3::from(self.value)
+        } else {
+            Vector3::zeros()
+        }
+    }
+}
+
+fn default_sample_period_s() -> f64 {
+    0.01
+}
+
+/// First-order Gauss–Markov coloured noise per axis, `[[disturbance.gust]]`.
+///
+/// TOML keys: `std_dev` (required; stationary standard deviation σ per axis),
+/// `correlation_time_s` (required; τ per axis, > 0), `seed` (default 0),
+/// `sample_period_s` (default 0.01). Two gusts with the same seed are
+/// identical up to their σ and τ; give each its own seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustSpec {
+    /// Stationary standard deviation σ per axis, in the units of the entry point.
+    pub std_dev: [f64; 3],
+    /// Correlation time τ per axis, s (autocorrelation e^{−|s|/τ}).
+    pub correlation_time_s: [f64; 3],
+    /// Seed of the ChaCha8 generator (default 0); axis j uses stream j.
+    #[serde(default)]
+    pub seed: u64,
+    /// Grid spacing h of the generated samples, s (default 0.01).
+    #[serde(default = "default_sample_period_s")]
+    pub sample_period_s: f64,
+}
+
+impl GustSpec {
+    fn validate_at(&self, prefix: &str) -> Result<(), SimError> {
+        require_each(
+            &format!("{prefix}.std_dev"),
+            &self.std_dev,
+            require_non_negative,
+        )?;
+        require_each(
+            &format!("{prefix}.correlation_time_s"),
+            &self.correlation_time_s,
+            require_positive,
+        )?;
+        require_positive(&format!("{prefix}.sample_period_s"), self.sample_period_s)
+    }
+}
+
+/// A time series read from a file, `[[disturbance.series]]`. TOML key: `file`
+/// (required; CSV with header `t_s,w_phi,w_theta,w_psi`, loaded by the caller).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeriesSpec {
+    /// Path of the CSV file, as written in the scenario.
+    pub file: String,
+}
+
+/// The scenario file's `[disturbance]` section.
+///
+/// TOML keys (all optional): `entry` = `"input"` (default) | `"torque"`, and
+/// arrays of tables `[[disturbance.sine]]`, `[[disturbance.constant]]`,
+/// `[[disturbance.step]]`, `[[disturbance.gust]]`, `[[disturbance.series]]`
+/// (each default empty). No component means w = 0.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DisturbanceSettings {
+    /// Where w enters the plant (default `input`).
+    pub entry: Entry,
+    /// Sinusoids.
+    pub sine: Vec<SineSpec>,
+    /// Constants.
+    pub constant: Vec<ConstantSpec>,
+    /// Steps.
+    pub step: Vec<StepSpec>,
+    /// Gauss–Markov gusts.
+    pub gust: Vec<GustSpec>,
+    /// Time series files.
+    pub series: Vec<SeriesSpec>,
+}
+
+impl DisturbanceSettings {
+    /// Eq. 48 as a single sine, entering at the input (the paper presets).
+    pub fn eq48() -> Self {
+        Self {
+            sine: vec![SineSpec::eq48()],
+            ..Self::default()
+        }
+    }
+
+    /// Checks every component; errors are named `disturbance.<list>[i].<field>`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.validate_at("disturbance")
+    }
+
+    /// As [`DisturbanceSettings::validate`], naming fields `<prefix>.<list>[i].<field>`.
+    pub fn validate_at(&self, prefix: &str) -> Result<(), SimError> {
+        for (i, s) in self.sine.iter().enumerate() {
+            s.validate_at(&format!("{prefix}.sine[{i}]"))?;
+        }
+        for (i, c) in self.constant.iter().enumerate() {
+            require_each(
+                &format!("{prefix}.constant[{i}].value"),
+                &c.value,
+                require_finite,
+            )?;
+        }
+        for (i, s) in self.step.iter().enumerate() {
+            require_finite(&format!("{prefix}.step[{i}].time_s"), s.time_s)?;
+            require_each(
+                &format!("{prefix}.step[{i}].value"),
+                &s.value,
+                require_finite,
+            )?;
+        }
+        for (i, g) in self.gust.iter().enumerate() {
+            g.validate_at(&format!("{prefix}.gust[{i}]"))?;
+        }
+        for (i, s) in self.series.iter().enumerate() {
+            if s.file.trim().is_empty() {
+                return Err(SimError::invalid(
+                    format!("{prefix}.series[{i}].file"),
+                    "must name a file, got an empty string",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Gauss–Markov coloured noise generated on a grid, linearly interpolated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaussMarkovGust {
+    sample_period_s: f64,
+    /// Samples per axis at t = k·h, k = 0..n.
+    samples: [Vec<f64>; 3],
+}
+
+impl GaussMarkovGust {
+    /// Generates the samples on t = 0, h, 2h, … up to at least `horizon_s`.
+    ///
+    /// Axis j draws from ChaCha8 (seed `spec.seed`, stream j) with
+    /// [`StandardNormal`]: x_0 = σ·n_0 (the stationary law), then
+    /// x_{k+1} = a·x_k + σ·√(1 − a²)·n_{k+1}, a = e^{−h/τ}. Errors name `gust.<field>`.
+    pub fn new(spec: &GustSpec, horizon_s: f64) -> Result<Self, SimError> {
+        Self::new_at(spec, horizon_s, "gust")
+    }
+
+    fn new_at(spec: &GustSpec, horizon_s: f64, prefix: &str) -> Result<Self, SimError> {
+        spec.validate_at(prefix)?;
+        require_non_negative("horizon_s", horizon_s)?;
+        let h = spec.sample_period_s;
+        let intervals = (horizon_s / h).ceil();
+        if intervals.is_nan() || intervals >= MAX_GUST_SAMPLES as f64 {
+            return Err(SimError::invalid(
+                format!("{prefix}.sample_period_s"),
+                format!(
+                    "must give at most {MAX_GUST_SAMPLES} samples over the horizon of {horizon_s} s, got {h} (that is {intervals} samples)"
+                ),
+            ));
+        }
+        // At least two samples so that interpolation always has an interval.
+        let n = (intervals as usize).max(1) + 1;
+        let samples = std::array::from_fn(|j| {
+            let sigma = spec.std_dev[j];
+            let a = (-h / spec.correlation_time_s[j]).exp();
+            let drive = sigma * (1.0 - a * a).sqrt();
+            let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+            rng.set_stream(j as u64);
+            let mut xs = Vec::with_capacity(n);
+            let n0: f64 = StandardNormal.sample(&mut rng);
+            let mut x = sigma * n0;
+            xs.push(x);
+            for _ in 1..n {
+                let nk: f64 = StandardNormal.sample(&mut rng);
+                x = a * x + drive * nk;
+                xs.push(x);
+            }
+            xs
+        });
+        Ok(Self {
+            sample_period_s: h,
+            samples,
+        })
+    }
+
+    /// The grid spacing h, s.
+    pub fn sample_period_s(&self) -> f64 {
+        self.sample_period_s
+    }
+
+    /// The generated samples of axis `axis` (0, 1, 2 = φ, θ, ψ) at t = k·h; empty for another axis.
+    pub fn samples(&self, axis: usize) -> &[f64] {
+        self.samples.get(axis).map_or(&[], |s| s.as_slice())
+    }
+
+    /// Linear interpolation between grid samples; the first sample before t = 0,
+    /// the last after the grid ends.
+    pub fn value(&self, t_s: f64) -> Vector3<f64> {
+        let n = self.samples[0].len();
+        let pos = t_s / self.sample_period_s;
+        Vector3::from_fn(|j, _| {
+            let xs = &self.samples[j];
+            if pos.is_nan() || pos <= 0.0 {
+                xs[0]
+            } else if pos >= (n - 1) as f64 {
+                xs[n - 1]
+            } else {
+                let k = (pos.floor() as usize).min(n - 2);
+                let frac = pos - k as f64;
+                xs[k] + (xs[k + 1] - xs[k]) * frac
+            }
+        })
+    }
+}
+
+/// A time series w(t_k) (three axes) with strictly increasing times,
+/// linearly interpolated and held at its ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeSeries {
+    t_s: Vec<f64>,
+    value: Vec<[f64; 3]>,
+}
+
+/// The header a CSV series must have.
+pub const SERIES_CSV_HEADER: [&str; 4] = ["t_s", "w_phi", "w_theta", "w_psi"];
+
+impl TimeSeries {
+    /// A series from times (s, strictly increasing, finite) and values (finite).
+    ///
+    /// Errors name `series.t_s[k]`/`series.value[k]`, or `series` if empty or the lengths differ.
+    pub fn new(t_s: Vec<f64>, value: Vec<[f64; 3]>) -> Result<Self, SimError> {
+        if t_s.is_empty() {
+            return Err(SimError::invalid(
+                "series",
+                "must have at least one sample, got none",
+            ));
+        }
+        if t_s.len() != value.len() {
+            return Err(SimError::invalid(
+                "series",
+                format!(
+                    "must have as many values as times, got {} times and {} values",
+                    t_s.len(),
+                    value.len()
+                ),
+            ));
+        }
+        for (k, (&t, v)) in t_s.iter().zip(value.iter()).enumerate() {
+            require_finite(&format!("series.t_s[{k}]"), t)?;
+            require_each(&format!("series.value[{k}]"), v, require_finite)?;
+            if k > 0 && t <= t_s[k - 1] {
+                return Err(SimError::invalid(
+                    format!("series.t_s[{k}]"),
+                    format!(
+                        "must be greater than the previous time {}, got {t}",
+                        t_s[k - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(Self { t_s, value })
+    }
+
+    /// Parses CSV text with header `t_s,w_phi,w_theta,w_psi` and one sample a line.
+    ///
+    /// Fields are separated by commas (no quoting) and may be padded with
+    /// spaces; `\n` or `\r\n` line ends; blank lines and lines starting with
+    /// `#` are skipped (but counted for line numbers). Errors ([`SimError::BadSeries`]) name the line (1-based) and
+    /// the reason: wrong header, wrong column count, a field that is not a
+    /// number or not finite, a time not greater than the previous one, no data.
+    pub fn from_csv_str(text: &str) -> Result<Self, SimError> {
+        let header = SERIES_CSV_HEADER.join(",");
+        let mut rows = text
+            .lines()
+            .zip(1_u64..)
+            .map(|(l, n)| (l.trim(), n))
+            .filter(|(l, _)| !l.is_empty() && !l.starts_with('#'));
+        let header_line = match rows.next() {
+            None => {
+                return Err(SimError::BadSeries {
+                    line: 1,
+                    reason: format!("empty text, expected the header `{header}`"),
+                })
+            }
+            Some((l, line)) => {
+                if l.split(',').map(str::trim).ne(SERIES_CSV_HEADER) {
+                    return Err(SimError::BadSeries {
+                        line,
+                        reason: format!("header must be `{header}`, got `{l}`"),
+                    });
+                }
+                line
+            }
+        };
+        let mut t_s: Vec<f64> = Vec::new();
+        let mut value = Vec::new();
+        let mut last_line = header_line;
+        for (l, line) in rows {
+            last_line = line;
+            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+            if fields.len() != 4 {
+                return Err(SimError::BadSeries {
+                    line,
+                    reason: format!("expected 4 columns, got {}", fields.len()),
+                });
+            }
+            let mut nums = [0.0_f64; 4];
+            for ((x, field), name) in nums.iter_mut().zip(&fields).zip(SERIES_CSV_HEADER) {
+                *x = field.parse().map_err(|_| SimError::BadSeries {
+                    line,
+                    reason: format!("{name} is not a number: `{field}`"),
+                })?;
+                if !x.is_finite() {
+                    return Err(SimError::BadSeries {
+                        line,
+                        reason: format!("{name} must be finite, got {x}"),
+                    });
+                }
+            }
+            let [t, a, b, c] = nums;
+            if let Some(&prev) = t_s.last() {
+                if t <= prev {
+                    return Err(SimError::BadSeries {
+                        line,
+                        reason: format!(
+                            "t_s must be strictly increasing: {t} s is not greater than the previous {prev} s"
+                        ),
+                    });
+                }
+            }
+            t_s.push(t);
+            value.push([a, b, c]);
+        }
+        if t_s.is_empty() {
+            return Err(SimError::BadSeries {
+                line: last_line + 1,
+                reason: "no data rows after the header".to_owned(),
+            });
+        }
+        Ok(Self { t_s, value })
+    }
+
+    /// Sample times, s.
+    pub fn t_s(&self) -> &[f64] {
+        &self.t_s
+    }
+
+    /// Sample values (φ, θ, ψ axes).
+    pub fn values(&self) -> &[[f64; 3]] {
+        &self.value
+    }
+
+    /// Linear interpolation; the first value before the first time, the last after the last.
+    pub fn value(&self, t_s: f64) -> Vector3<f64> {
+        let n = self.t_s.len();
+        // `new` and `from_csv_str` guarantee n ≥ 1.
+        let first = self.value.first().copied().unwrap_or([0.0; 3]);
+        let last = self.value.last().copied().unwrap_or([0.0; 3]);
+        if n < 2 || t_s.is_nan() || t_s <= self.t_s[0] {
+            return Vector3::from(first);
+        }
+        if t_s >= self.t_s[n - 1] {
+            return Vector3::from(last);
+        }
+        // First index with t_k > t; 1 ≤ k ≤ n − 1 here.
+        let k = self.t_s.partition_point(|&tk| tk <= t_s);
+        let (t0, t1) = (self.t_s[k - 1], self.t_s[k]);
+        let frac = (t_s - t0) / (t1 - t0);
+        let (v0, v1) = (
+            Vector3::from(self.value[k - 1]),
+            Vector3::from(self.value[k]),
+        );
+        v0 + (v1 - v0) * frac
+    }
+}
+
+/// One term of the sum.
+#[derive(Debug, Clone, PartialEq)]
+enum Component {
+    Sine(SineSpec),
+    Constant(Vector3<f64>),
+    Step(StepSpec),
+    Gust(GaussMarkovGust),
+    Series(TimeSeries),
+}
+
+impl Component {
+    fn value(&self, t_s: f64) -> Vector3<f64> {
+        match self {
+            Component::Sine(s) => s.value(t_s),
+            Component::Constant(c) => *c,
+            Component::Step(s) => s.value(t_s),
+            Component::Gust(g) => g.value(t_s),
+            Component::Series(s) => s.value(t_s),
+        }
+    }
+}
+
+/// The runtime disturbance: w(t) = Σ components, and where it enters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Disturbance {
+    entry: Entry,
+    components: Vec<Component>,
+}
+
+impl Default for Disturbance {
+    /// No disturbance (w = 0), entering at the input.
+    fn default() -> Self {
+        Self {
+            entry: Entry::Input,
+            components: Vec::new(),
+        }
+    }
+}
+
+impl Disturbance {
+    /// Builds the disturbance of `settings` for a run of `horizon_s` seconds
+    /// (gusts are generated up to it and held after).
+    ///
+    /// `series_data` are the loaded `settings.series` files, in the same order.
+    /// Fails if the settings do not validate, the horizon is negative or not
+    /// finite, or the series count differs.
+    pub fn build(
+        settings: &DisturbanceSettings,
+        horizon_s: f64,
+        series_data: &[TimeSeries],
+    ) -> Result<Self, SimError> {
+        settings.validate()?;
+        require_non_negative("horizon_s", horizon_s)?;
+        if series_data.len() != settings.series.len() {
+            return Err(SimError::SeriesCountMismatch {
+                expected: settings.series.len(),
+                got: series_data.len(),
+            });
+        }
+        let mut components = Vec::new();
+        components.extend(settings.sine.iter().copied().map(Component::Sine));
+        components.extend(
+            settings
+                .constant
+                .iter()
+                .map(|c| Component::Constant(Vector3::from(c.value))),
+        );
+        components.extend(settings.step.iter().copied().map(Component::Step));
+        for (i, g) in settings.gust.iter().enumerate() {
+            let gust = GaussMarkovGust::new_at(g, horizon_s, &format!("disturbance.gust[{i}]"))?;
+            components.push(Component::Gust(gust));
+        }
+        components.extend(series_data.iter().cloned().map(Component::Series));
+        Ok(Self {
+            entry: settings.entry,
+            components,
+        })
+    }
+
+    /// Where w enters the plant.
+    pub fn entry(&self) -> Entry {
+        self.entry
+    }
+
+    /// True if there is no component (w ≡ 0).
+    pub fn is_empty(&self) -> bool {
+        self.components.is_empty()
+    }
+
+    /// w(t), summed over the components; units per [`Disturbance::entry`].
+    pub fn value(&self, t_s: f64) -> Vector3<f64> {
+        self.components
+            .iter()
+            .fold(Vector3::zeros(), |acc, c| acc + c.value(t_s))
+    }
+}

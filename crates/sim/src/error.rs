@@ -1,0 +1,104 @@
+//! Errors of the simulator: settings that cannot be used and time series that
+//! cannot be read.
+//!
+//! No equations live here. Every error names *where* the problem is (a settings
+//! path such as `vehicle.inertia_kg_m2[1]`, or a line of CSV text) and *why*,
+//! so that a scenario author can fix the input without reading the code.
+
+use thiserror::Error;
+
+/// Everything that can go wrong while building the simulator's parts.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimError {
+    /// A setting has a value the simulator cannot use.
+    ///
+    /// Displays as `"{field} {reason}"`, e.g.
+    /// `vehicle.inertia_kg_m2[1] must be positive and finite, got -0.1`.
+    #[error("{field} {reason}")]
+    InvalidParameter {
+        /// Settings path of the offending value, e.g. `vehicle.inertia_kg_m2[1]`.
+        field: String,
+        /// Why it is rejected, including the value, e.g. `must be positive and finite, got -0.1`.
+        reason: String,
+    },
+
+    /// A time series given as CSV text cannot be used.
+    ///
+    /// Displays as `"line {line}: {reason}"`; the caller that knows the file
+    /// name is expected to add it.
+    #[error("line {line}: {reason}")]
+    BadSeries {
+        /// 1-based line of the CSV text (line 1 is the header).
+        line: u64,
+        /// Why the line is rejected.
+        reason: String,
+    },
+
+    /// The number of time series handed to the disturbance builder differs
+    /// from the number of `[[disturbance.series]]` entries.
+    #[error("disturbance.series lists {expected} series but {got} were supplied")]
+    SeriesCountMismatch {
+        /// Entries in `disturbance.series`.
+        expected: usize,
+        /// Time series handed in by the caller.
+        got: usize,
+    },
+}
+
+impl SimError {
+    /// An [`SimError::InvalidParameter`] for `field` with `reason`.
+    pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self::InvalidParameter {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// `Ok` if `value` is positive and finite, otherwise an error naming `field`.
+pub fn require_positive(field: &str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::invalid(
+            field,
+            format!("must be positive and finite, got {value}"),
+        ))
+    }
+}
+
+/// `Ok` if `value` is zero or positive and finite, otherwise an error naming `field`.
+pub fn require_non_negative(field: &str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::invalid(
+            field,
+            format!("must be non-negative and finite, got {value}"),
+        ))
+    }
+}
+
+/// `Ok` if `value` is finite, otherwise an error naming `field`.
+pub fn require_finite(field: &str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(SimError::invalid(
+            field,
+            format!("must be finite, got {value}"),
+        ))
+    }
+}
+
+/// Applies `check` to each component of `values`, naming the failing one as `field[i]`.
+pub fn require_each<const N: usize>(
+    field: &str,
+    values: &[f64; N],
+    check: fn(&str, f64) -> Result<(), SimError>,
+) -> Result<(), SimError> {
+    values
+        .iter()
+        .enumerate()
+        .try_for_each(|(i, &v)| check(&format!("{field}[{i}]"), v))
+}
