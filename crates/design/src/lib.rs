@@ -1,5 +1,15 @@
 //! # hexadob-design: offline synthesis and analysis
-//!
-//! Work in progress: the Riccati/LQR solver and the robustness analysis land here.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
+
+pub mod balance;
+pub mod error;
+mod linalg;
+pub mod lyapunov;
+pub mod riccati;
+mod sign;
+mod validate;
+
+pub use error::DesignError;
+pub mod lqr;
+pub mod paper;

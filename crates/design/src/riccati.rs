@@ -1,0 +1,753 @@
+//! Continuous algebraic Riccati equation (eq. 21) for general dense data.
+//!
+//! Solves AᵀS + SA − S·G·S + Q = 0, G = B·R⁻¹·Bᵀ (eq. 21), for the stabilising solution
+//! S = Sᵀ ⪰ 0, and returns the gain K = R⁻¹BᵀS (eq. 23) and the closed-loop poles, the
+//! eigenvalues of A − BK (eq. 24).
+//!
+//! The method is chosen for badly scaled and ill-conditioned problems such as the paper's
+//! (Table 1 in SI units with Table 2: B ≈ 10⁻⁶…10⁻⁹, R = 1000, S from 3 to 5·10¹⁶):
+//!
+//! 1. **Checks**: shapes, finiteness, symmetry, R ≻ 0, Q ⪰ 0 (on unit-diagonal scalings).
+//! 2. **Scaling** ([`crate::balance`]): inputs by powers of two so that R has a unit diagonal;
+//!    states by the symplectic balancing of the Hamiltonian H = [[A, −G], [−Q, −Aᵀ]], which
+//!    minimises ‖H̃‖_F over diagonal D (x = D·x̃).
+//! 3. **Structure** (PBH tests on the balanced data): every eigenvalue λ of A with Re λ ≥ 0
+//!    must be controllable, rank [A − λI, B] = n (stabilisability), and observable through Q,
+//!    rank [A − λI; Q^½] = n (detectability).
+//! 4. **Initial solution** from the matrix sign function of H̃ ([`crate::sign`]).
+//! 5. **Newton–Kleinman refinement** with exact line search (P. Benner, R. Byers, "An exact
+//!    line search method for solving generalized continuous-time algebraic Riccati
+//!    equations", IEEE TAC 43(1), 1998): Aₖ = A − GSₖ, solve AₖᵀNₖ + NₖAₖ = −ℛ(Sₖ)
+//!    ([`crate::lyapunov`]), Sₖ₊₁ = Sₖ + tₖNₖ with tₖ ∈ [0, 2] minimising
+//!    ‖ℛ(Sₖ + tNₖ)‖_F = ‖(1 − t)ℛ(Sₖ) − t²NₖGNₖ‖_F.
+//! 6. **Unscaling** (exact, powers of two) and the relative residual in the original data:
+//!
+//!    ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F).
+//!
+//! (Normalising by ‖Q‖ alone would be meaningless here: for the paper's problem even the
+//! exact S rounded to double precision leaves 2·10⁻⁸ relative to ‖Q‖.)
+
+use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
+
+use crate::balance;
+use crate::error::DesignError;
+use crate::linalg;
+use crate::lyapunov;
+use crate::sign::{self, SignFailure};
+use crate::validate;
+
+/// Settings of [`solve_care`]. All tolerances are relative.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareSettings {
+    /// Balance the problem (input scaling and symplectic state scaling) before solving.
+    /// Default `true`.
+    pub balance: bool,
+    /// Run the PBH stabilisability/detectability checks before solving. Default `true`.
+    /// Without them, such problems still fail, but later and with a less specific error.
+    pub structural_checks: bool,
+    /// Iteration limit of the matrix sign function. Default 100.
+    pub max_sign_iterations: usize,
+    /// Convergence tolerance of the sign function (relative change, 1-norm). Default 1e-13.
+    pub sign_tolerance: f64,
+    /// Iteration limit of the Newton–Kleinman refinement. Default 30.
+    pub max_newton_iterations: usize,
+    /// Refinement stops once the relative residual (balanced data) is at or below this.
+    /// Default 1e-15.
+    pub target_residual: f64,
+    /// A final relative residual (original data) above this is an error
+    /// ([`DesignError::NoConvergence`]) instead of a solution. Default 1e-8.
+    pub accept_residual: f64,
+    /// Rank tolerance of the PBH tests: σ_min of the scaled PBH matrix relative to ‖Ã‖_F.
+    /// Default 1e-10.
+    pub rank_tolerance: f64,
+    /// Closed-loop poles with |Re λ| ≤ this × ‖H̃‖_F count as on the imaginary axis.
+    /// Default 1e-10.
+    pub imaginary_axis_tolerance: f64,
+    /// Relative asymmetry tolerated in Q and R. Default 1e-10.
+    pub symmetry_tolerance: f64,
+    /// Definiteness tolerance on the unit-diagonal scalings of Q (λ_min ≥ −tol) and
+    /// R (λ_min > tol). Default 1e-12.
+    pub definiteness_tolerance: f64,
+}
+
+impl Default for CareSettings {
+    fn default() -> Self {
+        Self {
+            balance: true,
+            structural_checks: true,
+            max_sign_iterations: 100,
+            sign_tolerance: 1e-13,
+            max_newton_iterations: 30,
+            target_residual: 1e-15,
+            accept_residual: 1e-8,
+            rank_tolerance: 1e-10,
+            imaginary_axis_tolerance: 1e-10,
+            symmetry_tolerance: 1e-10,
+            definiteness_tolerance: 1e-12,
+        }
+    }
+}
+
+fn check_tol(field: &'static str, v: f64, max: f64) -> Result<(), DesignError> {
+    if !(v.is_finite() && v >= 0.0 && v < max) {
+        return Err(DesignError::InvalidSettings {
+            field,
+            value: v.to_string(),
+            reason: "must be finite, non-negative and below its upper bound",
+        });
+    }
+    Ok(())
+}
+
+impl CareSettings {
+    /// Checks every field: tolerances finite, in [0, 1) (the accept bound in (0, 1)),
+    /// `max_sign_iterations` ≥ 1.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        if self.max_sign_iterations == 0 {
+            return Err(DesignError::InvalidSettings {
+                field: "max_sign_iterations",
+                value: "0".into(),
+                reason: "at least one iteration is needed",
+            });
+        }
+        check_tol("sign_tolerance", self.sign_tolerance, 1.0)?;
+        check_tol("target_residual", self.target_residual, 1.0)?;
+        check_tol("accept_residual", self.accept_residual, 1.0)?;
+        if self.accept_residual == 0.0 {
+            return Err(DesignError::InvalidSettings {
+                field: "accept_residual",
+                value: "0".into(),
+                reason: "must be positive: no floating-point solution has a zero residual",
+            });
+        }
+        check_tol("rank_tolerance", self.rank_tolerance, 1.0)?;
+        check_tol(
+            "imaginary_axis_tolerance",
+            self.imaginary_axis_tolerance,
+            1.0,
+        )?;
+        check_tol("symmetry_tolerance", self.symmetry_tolerance, 1.0)?;
+        check_tol("definiteness_tolerance", self.definiteness_tolerance, 1.0)?;
+        Ok(())
+    }
+}
+
+/// How the Newton–Kleinman refinement ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefinementStatus {
+    /// The target residual was reached.
+    Converged,
+    /// The residual stopped decreasing (rounding-error level) above the target.
+    Stagnated,
+    /// The iteration limit was reached.
+    IterationLimit,
+}
+
+/// What the solver did and how good the answer is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareDiagnostics {
+    /// ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F) in the original data.
+    pub relative_residual: f64,
+    /// The same measure for the sign-function solution, before refinement (balanced data).
+    pub initial_relative_residual: f64,
+    /// Total iterations: sign-function steps plus Newton–Kleinman steps.
+    pub iterations: usize,
+    /// Matrix sign function steps.
+    pub sign_iterations: usize,
+    /// Newton–Kleinman steps.
+    pub newton_iterations: usize,
+    /// How the refinement ended.
+    pub refinement: RefinementStatus,
+    /// Smallest and largest state scaling factor d_i (x = D·x̃).
+    pub state_scaling: (f64, f64),
+    /// min over the closed-loop poles of −Re λ / ‖H̃‖_F: the distance of the Hamiltonian's
+    /// spectrum from the imaginary axis, relative.
+    pub stability_margin: f64,
+    /// Smallest relative PBH singular value seen in the stabilisability test (∞ if no
+    /// eigenvalue of A needed testing, NaN if the test was skipped).
+    pub stabilisability_margin: f64,
+    /// Same for detectability.
+    pub detectability_margin: f64,
+    /// Remarks on the solve, in plain words.
+    pub notes: Vec<String>,
+}
+
+/// The stabilising solution of eq. 21 with its gain and diagnostics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareSolution {
+    /// S = Sᵀ ⪰ 0 (n×n), the stabilising solution of eq. 21.
+    pub s: DMatrix<f64>,
+    /// Eq. 23: K = R⁻¹BᵀS (m×n).
+    pub k: DMatrix<f64>,
+    /// Eq. 24: eigenvalues of A − BK, sorted by magnitude (conjugate pairs adjacent).
+    pub closed_loop_poles: Vec<Complex<f64>>,
+    /// Residual, iterations, scaling and notes.
+    pub diagnostics: CareDiagnostics,
+}
+
+/// Checked and symmetrised data of a CARE.
+struct Problem {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+}
+
+fn check_problem(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    settings: &CareSettings,
+) -> Result<Problem, DesignError> {
+    validate::square("A", a)?;
+    let n = a.nrows();
+    validate::non_empty("B", b)?;
+    let m = b.ncols();
+    validate::shape("B", b, n, m, "one row per state of A")?;
+    validate::non_empty("Q", q)?;
+    validate::square("Q", q)?;
+    validate::shape("Q", q, n, n, "one row and column per state of A")?;
+    validate::non_empty("R", r)?;
+    validate::square("R", r)?;
+    validate::shape("R", r, m, m, "one row and column per column of B")?;
+    validate::finite("A", a)?;
+    validate::finite("B", b)?;
+    validate::finite("Q", q)?;
+    validate::finite("R", r)?;
+    validate::symmetric("Q", q, settings.symmetry_tolerance)?;
+    validate::symmetric("R", r, settings.symmetry_tolerance)?;
+    let q = validate::symmetrised(q);
+    let r = validate::symmetrised(r);
+    validate::positive_definite("R", &r, settings.definiteness_tolerance)?;
+    validate::positive_semidefinite("Q", &q, settings.definiteness_tolerance)?;
+    Ok(Problem {
+        a: a.clone(),
+        b: b.clone(),
+        q,
+        r,
+    })
+}
+
+/// Residual ℛ(S) = AᵀS + SA − SGS + Q and its relative size.
+fn residual(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+) -> (DMatrix<f64>, f64) {
+    let as_ = a.transpose() * s;
+    let lin = &as_ + as_.transpose();
+    let gs = g * s;
+    let quad = s * &gs;
+    let quad = (&quad + quad.transpose()) * 0.5;
+    let res = &lin - &quad + q;
+    let den = q.norm().max(lin.norm()).max(quad.norm());
+    let rel = if den > 0.0 {
+        res.norm() / den
+    } else if res.norm() == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    };
+    (res, rel)
+}
+
+/// Relative residual of a candidate solution `s` of eq. 21 with G = B·R⁻¹·Bᵀ:
+/// ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F).
+///
+/// The data are checked as in [`solve_care`] (default tolerances); `s` must be n×n and
+/// finite.
+pub fn relative_residual(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+) -> Result<f64, DesignError> {
+    let p = check_problem(a, b, q, r, &CareSettings::default())?;
+    let n = p.a.nrows();
+    validate::shape("S", s, n, n, "one row and column per state of A")?;
+    validate::finite("S", s)?;
+    let g = gain_matrix(&p.b, &p.r)?;
+    Ok(residual(&p.a, &g, &p.q, s).1)
+}
+
+/// G = B·R⁻¹·Bᵀ = F·Fᵀ with F = B·L⁻ᵀ (R = LLᵀ), symmetric PSD by construction.
+fn gain_factor(b: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
+    let chol = r
+        .clone()
+        .cholesky()
+        .ok_or_else(|| not_positive_definite(r))?;
+    let ft = chol
+        .l()
+        .solve_lower_triangular(&b.transpose())
+        .ok_or_else(|| not_positive_definite(r))?;
+    Ok(ft.transpose())
+}
+
+/// The error for an R whose Cholesky factorisation failed.
+fn not_positive_definite(r: &DMatrix<f64>) -> DesignError {
+    let (lo, hi) = match SymmetricEigen::try_new(r.clone(), f64::EPSILON, 0) {
+        Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
+        None => (f64::NAN, f64::NAN),
+    };
+    DesignError::NotPositiveDefinite {
+        name: "R",
+        min_eigenvalue: lo,
+        max_eigenvalue: hi,
+    }
+}
+
+fn gain_matrix(b: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
+    let f = gain_factor(b, r)?;
+    Ok(&f * f.transpose())
+}
+
+/// Smallest singular value of a complex matrix (NaN if the SVD fails).
+fn sigma_min_complex(m: DMatrix<Complex<f64>>) -> f64 {
+    match nalgebra::SVD::try_new(m, false, false, f64::EPSILON, 0) {
+        Some(s) => s.singular_values.min(),
+        None => f64::NAN,
+    }
+}
+
+/// PBH stabilisability and detectability tests on balanced data. Returns the margins.
+fn structural_checks(
+    a: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    tol: f64,
+) -> Result<(f64, f64), DesignError> {
+    let n = a.nrows();
+    let m = f.ncols();
+    let alpha = if a.norm() > 0.0 { a.norm() } else { 1.0 };
+    let fnorm = f.norm();
+    let f_hat = if fnorm > 0.0 {
+        f * (alpha / fnorm)
+    } else {
+        f.clone()
+    };
+    // Q^½ as C = Λ^½·Uᵀ.
+    let eig = SymmetricEigen::try_new(q.clone(), f64::EPSILON, 0).ok_or_else(|| {
+        DesignError::NoConvergence {
+            stage: "the symmetric eigen-decomposition of Q",
+            iterations: 0,
+            detail: "nalgebra's symmetric QR did not converge".into(),
+        }
+    })?;
+    let mut c = eig.eigenvectors.transpose();
+    for i in 0..n {
+        let l = eig.eigenvalues[i].max(0.0).sqrt();
+        for j in 0..n {
+            c[(i, j)] *= l;
+        }
+    }
+    let cnorm = c.norm();
+    if cnorm > 0.0 {
+        c *= alpha / cnorm;
+    }
+    let ev = linalg::eigenvalues(a, "the eigenvalues of A (PBH test)")?;
+    let candidates: Vec<Complex<f64>> = ev
+        .into_iter()
+        .filter(|l| l.re >= -tol * alpha && l.im >= 0.0)
+        .collect();
+    let to_c = |x: f64| Complex::new(x, 0.0);
+    let mut stab_margin = f64::INFINITY;
+    for &l in &candidates {
+        let pbh = DMatrix::from_fn(n, n + m, |i, j| {
+            if j < n {
+                to_c(a[(i, j)]) - if i == j { l } else { to_c(0.0) }
+            } else {
+                to_c(f_hat[(i, j - n)])
+            }
+        });
+        let s = sigma_min_complex(pbh) / alpha;
+        stab_margin = stab_margin.min(s);
+        if s.is_nan() || s <= tol {
+            return Err(DesignError::NotStabilisable {
+                eigenvalue: l,
+                margin: s,
+                tolerance: tol,
+            });
+        }
+    }
+    let mut det_margin = f64::INFINITY;
+    for &l in &candidates {
+        let pbh = DMatrix::from_fn(2 * n, n, |i, j| {
+            if i < n {
+                to_c(a[(i, j)]) - if i == j { l } else { to_c(0.0) }
+            } else {
+                to_c(c[(i - n, j)])
+            }
+        });
+        let s = sigma_min_complex(pbh) / alpha;
+        det_margin = det_margin.min(s);
+        if s.is_nan() || s <= tol {
+            return Err(DesignError::NotDetectable {
+                eigenvalue: l,
+                margin: s,
+                tolerance: tol,
+            });
+        }
+    }
+    Ok((stab_margin, det_margin))
+}
+
+/// Exact line search: t ∈ (0, 2] minimising ‖(1 − t)ℛ − t²V‖²_F.
+fn line_search(res: &DMatrix<f64>, v: &DMatrix<f64>) -> f64 {
+    let alpha = res.norm_squared();
+    let beta = res.dot(v);
+    let delta = v.norm_squared();
+    let f = |t: f64| {
+        let u = 1.0 - t;
+        alpha * u * u - 2.0 * beta * u * t * t + delta * t.powi(4)
+    };
+    // f'(t) = 4δt³ + 6βt² + (2α − 4β)t − 2α; Newton from t = 1.
+    let df = |t: f64| {
+        4.0 * delta * t.powi(3) + 6.0 * beta * t * t + (2.0 * alpha - 4.0 * beta) * t - 2.0 * alpha
+    };
+    let d2f = |t: f64| 12.0 * delta * t * t + 12.0 * beta * t + 2.0 * alpha - 4.0 * beta;
+    let mut t = 1.0;
+    for _ in 0..20 {
+        let h = d2f(t);
+        if h.is_nan() || h <= 0.0 {
+            break;
+        }
+        let next = (t - df(t) / h).clamp(1e-3, 2.0);
+        if (next - t).abs() < 1e-12 {
+            t = next;
+            break;
+        }
+        t = next;
+    }
+    if t.is_finite() && f(t) < f(1.0) {
+        t
+    } else {
+        1.0
+    }
+}
+
+struct Refined {
+    s: DMatrix<f64>,
+    status: RefinementStatus,
+    steps: usize,
+    initial: f64,
+    note: Option<String>,
+}
+
+fn refine(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    s0: DMatrix<f64>,
+    settings: &CareSettings,
+) -> Result<Refined, DesignError> {
+    let mut s = s0;
+    let (mut res, mut rel) = residual(a, g, q, &s);
+    let initial = rel;
+    let mut steps = 0;
+    let mut slow = 0;
+    let mut note = None;
+    let status = loop {
+        if rel <= settings.target_residual {
+            break RefinementStatus::Converged;
+        }
+        if steps >= settings.max_newton_iterations {
+            break RefinementStatus::IterationLimit;
+        }
+        let ak = a - g * &s;
+        let step = match lyapunov::solve_lyapunov(&ak, &(-&res)) {
+            Ok(x) => validate::symmetrised(&x),
+            Err(DesignError::SingularLyapunov { .. }) => {
+                note = Some(
+                    "refinement stopped: the Newton step's Lyapunov equation was singular".into(),
+                );
+                break RefinementStatus::Stagnated;
+            }
+            Err(e) => return Err(e),
+        };
+        let v = &step * g * &step;
+        let t = line_search(&res, &v);
+        let s_new = validate::symmetrised(&(&s + &step * t));
+        let (res_new, rel_new) = residual(a, g, q, &s_new);
+        steps += 1;
+        if rel_new.is_nan() || rel_new >= rel {
+            break RefinementStatus::Stagnated;
+        }
+        let ratio = rel_new / rel;
+        s = s_new;
+        res = res_new;
+        rel = rel_new;
+        if ratio > 0.5 {
+            slow += 1;
+            if slow >= 3 {
+                break if rel <= settings.target_residual {
+                    RefinementStatus::Converged
+                } else {
+                    RefinementStatus::Stagnated
+                };
+            }
+        }
+    };
+    Ok(Refined {
+        s,
+        status,
+        steps,
+        initial,
+        note,
+    })
+}
+
+/// Solves the CARE of eq. 21, AᵀS + SA − SBR⁻¹BᵀS + Q = 0, for the stabilising solution.
+///
+/// `a` is n×n, `b` n×m, `q` n×n symmetric PSD, `r` m×m symmetric PD. Returns S, K (eq. 23),
+/// the poles of A − BK (eq. 24) and diagnostics; see the module doc for the method.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// use hexadob_design::riccati::{solve_care, CareSettings};
+/// // Double integrator, Q = diag(1, 2), R = 1: S = [[2, 1], [1, 2]] (CAREX 1.1).
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+/// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+/// let q = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 2.0]));
+/// let r = DMatrix::from_element(1, 1, 1.0);
+/// let sol = solve_care(&a, &b, &q, &r, &CareSettings::default())?;
+/// assert!((sol.s[(0, 0)] - 2.0).abs() < 1e-13 && (sol.s[(0, 1)] - 1.0).abs() < 1e-13);
+/// assert!(sol.diagnostics.relative_residual < 1e-14);
+/// # Ok::<(), hexadob_design::DesignError>(())
+/// ```
+pub fn solve_care(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    settings: &CareSettings,
+) -> Result<CareSolution, DesignError> {
+    settings.validate()?;
+    let p = check_problem(a, b, q, r, settings)?;
+    let n = p.a.nrows();
+    let m = p.b.ncols();
+    let mut notes = Vec::new();
+
+    // Input scaling u = T·ũ: B̃ = B·T, R̃ = T·R·T.
+    let t = if settings.balance {
+        balance::input_scaling(&p.r)
+    } else {
+        DVector::from_element(m, 1.0)
+    };
+    let ones_n = DVector::from_element(n, 1.0);
+    let b_t = balance::scale_rows_cols(&p.b, &ones_n, &t);
+    let r_t = balance::scale_rows_cols(&p.r, &t, &t);
+    let f = gain_factor(&b_t, &r_t)?;
+    let g = &f * f.transpose();
+
+    // State scaling x = D·x̃.
+    let d = if settings.balance {
+        balance::symplectic_balance(&p.a, &g, &p.q, 100)
+    } else {
+        DVector::from_element(n, 1.0)
+    };
+    let dinv = d.map(|x| 1.0 / x);
+    let a_b = balance::similarity(&p.a, &d);
+    let g_b = balance::scale_rows_cols(&g, &dinv, &dinv);
+    let q_b = balance::scale_rows_cols(&p.q, &d, &d);
+    let f_b = balance::scale_rows_cols(&f, &dinv, &DVector::from_element(m, 1.0));
+    let b_b = balance::scale_rows_cols(&b_t, &dinv, &DVector::from_element(m, 1.0));
+    let (dmin, dmax) = (d.min(), d.max());
+    if dmax / dmin > 1.0 {
+        notes.push(format!(
+            "states scaled by powers of two from 2^{} to 2^{}",
+            dmin.log2() as i32,
+            dmax.log2() as i32
+        ));
+    }
+
+    let (stab_margin, det_margin) = if settings.structural_checks {
+        structural_checks(&a_b, &f_b, &q_b, settings.rank_tolerance)?
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+
+    // Balanced Hamiltonian.
+    let mut h = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        for j in 0..n {
+            h[(i, j)] = a_b[(i, j)];
+            h[(i, n + j)] = -g_b[(i, j)];
+            h[(n + i, j)] = -q_b[(i, j)];
+            h[(n + i, n + j)] = -a_b[(j, i)];
+        }
+    }
+    let h_norm = h.norm();
+    let sign =
+        match sign::hamiltonian_sign(&h, settings.max_sign_iterations, settings.sign_tolerance) {
+            Ok(s) => s,
+            Err(failure) => return Err(diagnose_sign_failure(&h, h_norm, failure)),
+        };
+    let s0 = sign::riccati_from_sign(&sign.sign)?;
+
+    let refined = refine(&a_b, &g_b, &q_b, s0, settings)?;
+    if let Some(note) = refined.note {
+        notes.push(note);
+    }
+    let s_b = refined.s;
+
+    // Closed loop in balanced coordinates: Ã − G̃S̃ = D⁻¹(A − BK)D.
+    let acl = &a_b - &g_b * &s_b;
+    let mut poles = linalg::eigenvalues(&acl, "the closed-loop eigenvalues")?;
+    linalg::sort_eigenvalues(&mut poles);
+    let mut margin = f64::INFINITY;
+    let mut worst = Complex::new(f64::NEG_INFINITY, 0.0);
+    for &l in &poles {
+        let dist = -l.re / h_norm.max(f64::MIN_POSITIVE);
+        if dist < margin {
+            margin = dist;
+            worst = l;
+        }
+    }
+    if worst.re.is_nan() || worst.re >= 0.0 {
+        return Err(DesignError::NoStabilisingSolution {
+            reason: format!(
+                "the computed closed loop A − BK has the eigenvalue {worst} with Re ≥ 0"
+            ),
+        });
+    }
+    if margin <= settings.imaginary_axis_tolerance {
+        return Err(DesignError::ImaginaryAxisEigenvalue {
+            eigenvalue: worst,
+            distance: margin,
+            tolerance: settings.imaginary_axis_tolerance,
+        });
+    }
+
+    // Unscale: S = D⁻¹S̃D⁻¹, K = T·K̃·D⁻¹ with K̃ = R̃⁻¹B̃ᵀS̃.
+    let s = validate::symmetrised(&balance::scale_rows_cols(&s_b, &dinv, &dinv));
+    let chol = r_t
+        .clone()
+        .cholesky()
+        .ok_or_else(|| not_positive_definite(&p.r))?;
+    let k_b = chol.solve(&(b_b.transpose() * &s_b));
+    let k = balance::scale_rows_cols(&k_b, &t, &dinv);
+
+    let (_, rel) = residual(&p.a, &g, &p.q, &s);
+    if !s.iter().all(|x| x.is_finite()) || !k.iter().all(|x| x.is_finite()) {
+        return Err(DesignError::NoStabilisingSolution {
+            reason: "the solution overflowed when unscaled".into(),
+        });
+    }
+    if rel.is_nan() || rel > settings.accept_residual {
+        return Err(DesignError::NoConvergence {
+            stage: "the Newton–Kleinman refinement",
+            iterations: refined.steps,
+            detail: format!(
+                "the relative residual is {rel:e}, above the accepted {:e}",
+                settings.accept_residual
+            ),
+        });
+    }
+    match refined.status {
+        RefinementStatus::Converged => {}
+        RefinementStatus::Stagnated => notes.push(format!(
+            "refinement stagnated at a relative residual of {rel:e} (rounding-error level for this problem)"
+        )),
+        RefinementStatus::IterationLimit => notes.push(format!(
+            "refinement reached its limit of {} steps at a relative residual of {rel:e}",
+            settings.max_newton_iterations
+        )),
+    }
+    Ok(CareSolution {
+        s,
+        k,
+        closed_loop_poles: poles,
+        diagnostics: CareDiagnostics {
+            relative_residual: rel,
+            initial_relative_residual: refined.initial,
+            iterations: sign.iterations + refined.steps,
+            sign_iterations: sign.iterations,
+            newton_iterations: refined.steps,
+            refinement: refined.status,
+            state_scaling: (dmin, dmax),
+            stability_margin: margin,
+            stabilisability_margin: stab_margin,
+            detectability_margin: det_margin,
+            notes,
+        },
+    })
+}
+
+/// Relative distance below which a Hamiltonian eigenvalue is taken to lie on the imaginary
+/// axis when the sign iteration fails (√ε: the accuracy of eigenvalues of a pair ±λ).
+const SIGN_FAILURE_AXIS_TOLERANCE: f64 = 1.5e-8;
+
+fn diagnose_sign_failure(h: &DMatrix<f64>, h_norm: f64, failure: SignFailure) -> DesignError {
+    let (iterations, detail) = match failure {
+        SignFailure::Singular(k) => (k, "an iterate became singular".to_string()),
+        SignFailure::NoConvergence(k, c) => (k, format!("last relative change {c:e}")),
+    };
+    if let Ok(ev) = linalg::eigenvalues(h, "the Hamiltonian eigenvalues") {
+        if let Some((l, dist)) = ev
+            .iter()
+            .map(|l| (*l, l.re.abs() / h_norm.max(f64::MIN_POSITIVE)))
+            .min_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal))
+        {
+            if dist <= SIGN_FAILURE_AXIS_TOLERANCE {
+                return DesignError::ImaginaryAxisEigenvalue {
+                    eigenvalue: l,
+                    distance: dist,
+                    tolerance: SIGN_FAILURE_AXIS_TOLERANCE,
+                };
+            }
+        }
+    }
+    DesignError::NoConvergence {
+        stage: "the matrix sign function of the Hamiltonian",
+        iterations,
+        detail,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scalar_closed_form() {
+        // a s + s a − s² b²/r + q = 0 → s = (a r + √(a²r² + b²qr))/b².
+        let (a, b, q, r) = (0.3, 2.0, 5.0, 0.7);
+        let sol = solve_care(
+            &DMatrix::from_element(1, 1, a),
+            &DMatrix::from_element(1, 1, b),
+            &DMatrix::from_element(1, 1, q),
+            &DMatrix::from_element(1, 1, r),
+            &CareSettings::default(),
+        )
+        .expect("solve");
+        let exact = (a * r + ((a * r).powi(2) + b * b * q * r).sqrt()) / (b * b);
+        assert!((sol.s[(0, 0)] - exact).abs() < 1e-14 * exact);
+        assert!((sol.k[(0, 0)] - b * exact / r).abs() < 1e-13 * exact);
+    }
+
+    #[test]
+    fn settings_defaults_validate() {
+        assert!(CareSettings::default().validate().is_ok());
+        let bad = CareSettings {
+            sign_tolerance: f64::NAN,
+            ..CareSettings::default()
+        };
+        assert!(matches!(
+            bad.validate(),
+            Err(DesignError::InvalidSettings {
+                field: "sign_tolerance",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn line_search_is_one_for_a_linear_residual() {
+        let res = DMatrix::identity(2, 2);
+        let v = DMatrix::zeros(2, 2);
+        assert!((line_search(&res, &v) - 1.0).abs() < 1e-12);
+    }
+}
