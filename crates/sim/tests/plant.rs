@@ -241,3 +241,28 @@ fn euler_rates_and_accelerations_match_finite_differences() {
     assert!(worst_rate < 1e-6, "η̇ vs finite differences: {worst_rate:e}");
     assert!(worst_acc < 1e-5, "η̈ vs finite differences: {worst_acc:e}");
 }
+
+#[test]
+fn torque_is_evaluated_at_the_rk4_stage_times() {
+    // The closure sees t, t + h/2, t + h/2, t + h ...
+    let mut plant = Plant::new(asymmetric_inertia(), AttitudeState::default());
+    let mut seen = Vec::new();
+    plant.step_rk4(2.0, 0.1, |t, _| {
+        seen.push(t);
+        Vector3::zeros()
+    });
+    assert_eq!(seen, vec![2.0, 2.05, 2.05, 2.1]);
+    // ... so a torque cubic in time about a principal axis is integrated
+    // exactly (Simpson's rule): Ω_x(T) = c·T⁴/(4·J_xx) from rest, at any step.
+    let j = asymmetric_inertia();
+    let c = 0.003;
+    let mut plant = Plant::new(j, AttitudeState::default());
+    let dt = 0.25;
+    for k in 0..8 {
+        plant.step_rk4(k as f64 * dt, dt, |t, _| {
+            Vector3::new(c * t.powi(3), 0.0, 0.0)
+        });
+    }
+    let expected = c * 2.0_f64.powi(4) / (4.0 * j.x);
+    assert_relative_eq!(plant.state.omega_b_rad_s.x, expected, max_relative = 1e-13);
+}
