@@ -27,7 +27,7 @@ use crate::pid::{PidGains, PidLaw};
 use crate::prefilter::{FilteredReference, Prefilter};
 use crate::state::{ErrorState, ErrorStateAssembler};
 use crate::{Discretization, Real};
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::{SMatrix, Vector3, Vector4};
 
 /// The state-feedback part of eq. 18.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -202,7 +202,11 @@ impl<T: Real> Reference<T> {
                 r_dot_rad_s,
                 u_t,
             } => {
-                r_rad.iter().chain(r_dot_rad_s.iter()).all(|x| x.is_finite()) && u_t.is_finite()
+                r_rad
+                    .iter()
+                    .chain(r_dot_rad_s.iter())
+                    .all(|x| x.is_finite())
+                    && u_t.is_finite()
             }
         }
     }
@@ -301,6 +305,8 @@ pub struct AttitudeController<T: Real> {
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
     mixer: Option<Mixer<T>>,
+    /// M⁺ of the eq. 9 hexarotor, for the informational ω² of ideal actuation.
+    ideal_pinv: SMatrix<T, ROTORS, 4>,
     started: bool,
     last: Command<T>,
 }
@@ -316,6 +322,7 @@ impl<T: Real> AttitudeController<T> {
             assembler: parts.assembler,
             prefilter: parts.prefilter,
             mixer: parts.mixer,
+            ideal_pinv: hexarotor_pseudo_inverse(),
             started: false,
             last: Command::idle(T::zero()),
         })
@@ -427,7 +434,12 @@ impl<T: Real> AttitudeController<T> {
                 flags.roll_pitch_limited = a.roll_pitch_limited;
                 (a.u, a.u_t, a.omega_sq)
             }
-            None => (u, u_t_request, unconstrained_ideal(u_t_request, &u)),
+            None => {
+                let w = self.ideal_pinv * Vector4::new(u_t_request, u[0], u[1], u[2]);
+                let mut omega_sq = [T::zero(); ROTORS];
+                omega_sq.copy_from_slice(w.as_slice());
+                (u, u_t_request, omega_sq)
+            }
         };
 
         // 7. Observer (eqs. 31-32) and integral, with what reached the actuators.
@@ -456,19 +468,21 @@ impl<T: Real> AttitudeController<T> {
     }
 }
 
-/// Minimum-norm ω² for the hexarotor of eq. 10 without limits, for information
-/// when actuation is ideal: M⁺ = Mᵀ·diag(1/6, 1/3, 1/3, 1/6).
-fn unconstrained_ideal<T: Real>(u_t: T, u: &Vector3<T>) -> [T; ROTORS] {
+/// M⁺ = Mᵀ·diag(1/6, 1/3, 1/3, 1/6) of the eq. 9 hexarotor (the rows of M are
+/// orthogonal with squared norms 6, 3, 3, 6).
+fn hexarotor_pseudo_inverse<T: Real>() -> SMatrix<T, ROTORS, 4> {
     let m = crate::mixer::effectiveness(&RotorGeometry::<T>::hexarotor_eq9());
-    let w = [T::lit(1.0 / 6.0), T::lit(1.0 / 3.0), T::lit(1.0 / 3.0), T::lit(1.0 / 6.0)];
-    let v = [u_t, u[0], u[1], u[2]];
-    let mut out = [T::zero(); ROTORS];
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut s = T::zero();
-        for r in 0..4 {
-            s += m[(r, i)] * w[r] * v[r];
+    let w = Vector4::new(
+        T::lit(1.0 / 6.0),
+        T::lit(1.0 / 3.0),
+        T::lit(1.0 / 3.0),
+        T::lit(1.0 / 6.0),
+    );
+    let mut pinv = m.transpose();
+    for c in 0..4 {
+        for r in 0..ROTORS {
+            pinv[(r, c)] *= w[c];
         }
-        *o = s;
     }
-    out
+    pinv
 }

@@ -10,12 +10,14 @@
 //! | `RungeKutta4` | classical four-stage RK4, input held over the step | 4 |
 //! | `AdamsBashforth2` | x⁺ = x + h·[(1 + h/2h₋)·fₖ − (h/2h₋)·fₖ₋₁], first step by Euler | 2 |
 //!
-//! The orders are those of the ODE with the input held (zero-order hold):
-//! with a sampled, held input the observer as a whole also carries the O(h)
-//! error of the hold itself, so against the continuous-time filter all three
-//! converge at first order in the input's variation and at their own order
-//! for inputs that are constant over each step. AB2 uses the variable-step
-//! form, so a changing `dt` stays second order; it needs one stored derivative.
+//! The orders are those of the ODE for an input that is constant over each
+//! step. A sampled input that varies adds the error of its reconstruction:
+//! Euler and RK4 hold uₖ over [tₖ, tₖ₊₁) (zero-order hold), which delays it by
+//! h/2, a phase lag of ω·h/2 at frequency ω; AB2 evaluates the derivative at
+//! each sample and combines fₖ and fₖ₋₁, which extrapolates the input linearly
+//! to mid-step, so it carries no such delay (its error stays O(h²)). AB2 uses
+//! the variable-step form, so a changing `dt` stays second order; it needs
+//! one stored derivative.
 
 use crate::Real;
 

@@ -111,6 +111,8 @@ pub use state::{ErrorState, ErrorStateAssembler};
 pub trait Real: nalgebra::RealField + Copy {
     /// Converts an `f64` literal (a tuning constant) into this scalar.
     fn lit(x: f64) -> Self;
+    /// Widens this scalar to `f64` (for coefficients computed once in double precision).
+    fn to_f64(self) -> f64;
 }
 
 impl Real for f32 {
@@ -118,11 +120,19 @@ impl Real for f32 {
     fn lit(x: f64) -> Self {
         x as f32
     }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
 }
 
 impl Real for f64 {
     #[inline(always)]
     fn lit(x: f64) -> Self {
         x
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
     }
 }

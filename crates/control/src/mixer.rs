@@ -172,7 +172,11 @@ impl<T: Real> Mixer<T> {
                 ));
             }
             if !(geometry.spin[i] == T::one() || geometry.spin[i] == -T::one()) {
-                return Err(SettingsError::at("mixer.geometry.spin", i, "must be +1 or -1"));
+                return Err(SettingsError::at(
+                    "mixer.geometry.spin",
+                    i,
+                    "must be +1 or -1",
+                ));
             }
         }
         let m = effectiveness(geometry);
@@ -360,15 +364,29 @@ fn largest_feasible_scale<T: Real>(
     lo: T,
     hi: T,
 ) -> T {
+    // Per-rotor terms, divided once: the pair loop then only subtracts.
+    let mut slope_of = [T::zero(); ROTORS];
+    let mut room_hi = [T::zero(); ROTORS];
+    let mut room_lo = [T::zero(); ROTORS];
+    for i in 0..ROTORS {
+        let inv = T::one() / n[i];
+        slope_of[i] = dir[i] * inv;
+        room_hi[i] = (hi - base[i]) * inv;
+        room_lo[i] = (lo - base[i]) * inv;
+    }
     let mut s = T::one();
     for i in 0..ROTORS {
         for j in 0..ROTORS {
-            let slope = dir[j] / n[j] - dir[i] / n[i];
+            let slope = slope_of[j] - slope_of[i];
             if slope > T::zero() {
-                let room = (hi - base[j]) / n[j] - (lo - base[i]) / n[i];
-                let limit = if room > T::zero() { room / slope } else { T::zero() };
-                if limit < s {
-                    s = limit;
+                let room = room_hi[j] - room_lo[i];
+                // s·slope ≤ room, checked without dividing unless it binds.
+                if room < s * slope {
+                    s = if room > T::zero() {
+                        room / slope
+                    } else {
+                        T::zero()
+                    };
                 }
             }
         }
@@ -420,7 +438,10 @@ mod tests {
         let u_t = 6.0 * 3900.0_f64.powi(2);
         let u = Vector3::new(4.0e6, -2.0e6, 1.0e6);
         let a = mx.allocate(u_t, &u);
-        assert!(a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited, "{a:?}");
+        assert!(
+            a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited,
+            "{a:?}"
+        );
         assert!((a.u - u).norm() < 1e-6 * u.norm());
         assert!(a.u_t < u_t);
         assert!(a.saturated_rotors != 0);

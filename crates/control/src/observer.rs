@@ -152,7 +152,12 @@ impl<T: Real> DisturbanceObserver<T> {
 
     /// The right-hand side of eqs. 31–32 for held inputs x1 and u.
     #[inline(always)]
-    fn derivative(&self, s: &ObserverState<T>, x1: &Vector3<T>, u: &Vector3<T>) -> ObserverState<T> {
+    fn derivative(
+        &self,
+        s: &ObserverState<T>,
+        x1: &Vector3<T>,
+        u: &Vector3<T>,
+    ) -> ObserverState<T> {
         let g = &self.settings.g_obs_rad_s;
         let two = T::lit(2.0);
         ObserverState {
@@ -190,7 +195,11 @@ mod tests {
     #[test]
     fn compensation_is_minus_estimate_and_zero_when_disabled() {
         let mut obs = observer(Discretization::Euler, 2.0, 0.5);
-        obs.update(&Vector3::new(0.1, 0.0, 0.0), &Vector3::new(1.0, 2.0, 3.0), 0.01);
+        obs.update(
+            &Vector3::new(0.1, 0.0, 0.0),
+            &Vector3::new(1.0, 2.0, 3.0),
+            0.01,
+        );
         let x1 = Vector3::new(0.2, -0.1, 0.05);
         assert_eq!(obs.compensation(&x1), -obs.estimate(&x1));
         // eq. 33 written out: lambda V^-1 (x1 - q2)

@@ -44,10 +44,18 @@ impl<T: Real> PidGains<T> {
 
     /// Checks that all gains are finite and non-negative.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        for (field, v) in [("pid.kp", &self.kp), ("pid.ki", &self.ki), ("pid.kd", &self.kd)] {
+        for (field, v) in [
+            ("pid.kp", &self.kp),
+            ("pid.ki", &self.ki),
+            ("pid.kd", &self.kd),
+        ] {
             for (i, x) in v.iter().enumerate() {
                 if !(x.is_finite() && *x >= T::zero()) {
-                    return Err(SettingsError::at(field, i, "must be finite and non-negative"));
+                    return Err(SettingsError::at(
+                        field,
+                        i,
+                        "must be finite and non-negative",
+                    ));
                 }
             }
         }

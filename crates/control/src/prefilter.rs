@@ -17,6 +17,12 @@
 //!
 //! (the fixed point of a constant p is r = p, ṙ = 0, which fixes Γ). The
 //! coefficients are cached for the last step size used.
+//!
+//! Precision: at 1 kHz, Φ(h) − I is of order (h/τ)² ≈ 10⁻⁶, below f32's
+//! resolution of 1. The update is therefore written as increments,
+//! x⁺ = x + (Φ − I)·(x − x*), with Φ − I formed in double precision from
+//! `expm1` once per step size and only then rounded to the working type, so an
+//! f32 filter tracks the f64 one to rounding of the state itself.
 
 use crate::error::{check_positive, SettingsError};
 use crate::Real;
@@ -36,10 +42,14 @@ pub struct FilteredReference<T: Real> {
 /// Exact-discretisation coefficients of one axis for one step size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Coefficients<T: Real> {
-    phi11: Vector3<T>,
+    /// Φ₁₁ − 1.
+    d11: Vector3<T>,
+    /// Φ₁₂.
     phi12: Vector3<T>,
+    /// Φ₂₁.
     phi21: Vector3<T>,
-    phi22: Vector3<T>,
+    /// Φ₂₂ − 1.
+    d22: Vector3<T>,
 }
 
 /// Three independent critically damped reference filters (eq. 47).
@@ -64,10 +74,10 @@ impl<T: Real> Prefilter<T> {
             r_dot_rad_s: zero,
             cached_h_s: -T::one(),
             coeffs: Coefficients {
-                phi11: zero,
+                d11: zero,
                 phi12: zero,
                 phi21: zero,
-                phi22: zero,
+                d22: zero,
             },
         })
     }
@@ -115,26 +125,39 @@ impl<T: Real> Prefilter<T> {
             // Shift to the fixed point (p, 0): x - x* evolves by Phi alone.
             let dr = self.r_rad[i] - p_rad[i];
             let dv = self.r_dot_rad_s[i];
-            self.r_rad[i] = p_rad[i] + c.phi11[i] * dr + c.phi12[i] * dv;
-            self.r_dot_rad_s[i] = c.phi21[i] * dr + c.phi22[i] * dv;
+            self.r_rad[i] += c.d11[i] * dr + c.phi12[i] * dv;
+            self.r_dot_rad_s[i] += c.phi21[i] * dr + c.d22[i] * dv;
         }
         out
     }
 
     fn coefficients(tau_s: &Vector3<T>, h: T) -> Coefficients<T> {
+        let zero = Vector3::zeros();
         let mut c = Coefficients {
-            phi11: Vector3::zeros(),
-            phi12: Vector3::zeros(),
-            phi21: Vector3::zeros(),
-            phi22: Vector3::zeros(),
+            d11: zero,
+            phi12: zero,
+            phi21: zero,
+            d22: zero,
         };
+        let h = h.to_f64();
         for i in 0..3 {
-            let a = -T::one() / tau_s[i];
-            let e = (a * h).exp();
-            c.phi11[i] = e * (T::one() - a * h);
-            c.phi12[i] = e * h;
-            c.phi21[i] = -(a * a) * h * e;
-            c.phi22[i] = e * (T::one() + a * h);
+            let a = -1.0 / tau_s[i].to_f64();
+            let ah = a * h;
+            let e = libm::exp(ah);
+            let em1 = libm::expm1(ah);
+            // Φ11 − 1 = e(1 − ah) − 1 = (e − 1) − ah·e; for small |ah| the two
+            // terms cancel to −(ah)²/2 + ..., so use the series there.
+            let d11 = if ah.abs() < 1e-2 {
+                let x = ah;
+                // e(1 − x) − 1 = −x²/2 − x³/3 − x⁴/8 − x⁵/30 − ...
+                -x * x * (0.5 + x * (1.0 / 3.0 + x * (1.0 / 8.0 + x * (1.0 / 30.0 + x / 144.0))))
+            } else {
+                em1 - ah * e
+            };
+            c.d11[i] = T::lit(d11);
+            c.phi12[i] = T::lit(e * h);
+            c.phi21[i] = T::lit(-(a * a) * h * e);
+            c.d22[i] = T::lit(em1 + ah * e);
         }
         c
     }
@@ -166,7 +189,10 @@ mod tests {
                 let (r, rd, rdd) = step_response(t, tau[i]);
                 assert!((out.r_rad[i] - r).abs() < 1e-12, "r at t={t}");
                 assert!((out.r_dot_rad_s[i] - rd).abs() < 1e-12, "r_dot at t={t}");
-                assert!((out.r_ddot_rad_s2[i] - rdd).abs() < 1e-11, "r_ddot at t={t}");
+                assert!(
+                    (out.r_ddot_rad_s2[i] - rdd).abs() < 1e-11,
+                    "r_ddot at t={t}"
+                );
             }
         }
     }

@@ -71,7 +71,10 @@ impl<T: Real> ErrorStateAssembler<T> {
     /// `integral_limit_rad_s`: anti-windup bound on each |x3| (rad·s, positive;
     /// use a large value to disable). `pitch_guard_rad`: |θ| beyond which the
     /// singularity flag rises, in (0, π/2).
-    pub fn new(integral_limit_rad_s: Vector3<T>, pitch_guard_rad: T) -> Result<Self, SettingsError> {
+    pub fn new(
+        integral_limit_rad_s: Vector3<T>,
+        pitch_guard_rad: T,
+    ) -> Result<Self, SettingsError> {
         check_positive("state.integral_limit_rad_s", &integral_limit_rad_s)?;
         if !(pitch_guard_rad > T::zero() && pitch_guard_rad < T::frac_pi_2()) {
             return Err(SettingsError::new(
@@ -113,7 +116,11 @@ impl<T: Real> ErrorStateAssembler<T> {
             .zip(self.integral_limit_rad_s.iter())
             .any(|(x, l)| x.abs() >= *l);
         (
-            ErrorState { x1, x2, x3: self.x3 },
+            ErrorState {
+                x1,
+                x2,
+                x3: self.x3,
+            },
             StateFlags {
                 near_singularity,
                 integral_clamped,
