@@ -150,6 +150,11 @@ pub struct CareDiagnostics {
     pub relative_residual: f64,
     /// The same measure for the sign-function solution, before refinement (balanced data).
     pub initial_relative_residual: f64,
+    /// A priori (pessimistic) bound on the rounding error of evaluating that residual in
+    /// double precision,
+    /// n·ε·(2‖|A|ᵀ|S|‖_F + ‖|S||G||S|‖_F + ‖Q‖_F) / max(…): a residual at this level is as
+    /// good as the data allow (it exceeds ε when AᵀS and SA nearly cancel).
+    pub residual_floor: f64,
     /// Total iterations: sign-function steps plus Newton–Kleinman steps.
     pub iterations: usize,
     /// Matrix sign function steps.
@@ -251,6 +256,25 @@ fn residual(
         f64::INFINITY
     };
     (res, rel)
+}
+
+/// Rounding-error bound for evaluating the relative residual (see
+/// [`CareDiagnostics::residual_floor`]).
+fn residual_floor(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
+    let n = a.nrows() as f64;
+    let (aa, ga, sa) = (a.abs(), g.abs(), s.abs());
+    let lin = aa.transpose() * &sa;
+    let quad = &sa * ga * &sa;
+    let as_ = a.transpose() * s;
+    let den = q
+        .norm()
+        .max((&as_ + as_.transpose()).norm())
+        .max((s * g * s).norm());
+    if den > 0.0 {
+        n * f64::EPSILON * (2.0 * lin.norm() + quad.norm() + q.norm()) / den
+    } else {
+        0.0
+    }
 }
 
 /// Relative residual of a candidate solution `s` of eq. 21 with G = B·R⁻¹·Bᵀ:
@@ -585,7 +609,13 @@ pub fn solve_care(
             Ok(s) => s,
             Err(failure) => return Err(diagnose_sign_failure(&h, h_norm, failure)),
         };
-    let s0 = sign::riccati_from_sign(&sign.sign)?;
+    let (s0, basis_conditioning) = sign::riccati_from_sign(&sign.sign)?;
+    if basis_conditioning < 1e-8 {
+        notes.push(format!(
+            "the basis of the Hamiltonian's stable subspace is ill-conditioned (σ_min/σ_max = \
+             {basis_conditioning:e}): expect a large condition number of the CARE"
+        ));
+    }
 
     let refined = refine(&a_b, &g_b, &q_b, s0, settings)?;
     if let Some(note) = refined.note {
@@ -631,6 +661,7 @@ pub fn solve_care(
     let k = balance::scale_rows_cols(&k_b, &t, &dinv);
 
     let (_, rel) = residual(&p.a, &g, &p.q, &s);
+    let floor = residual_floor(&p.a, &g, &p.q, &s);
     if !s.iter().all(|x| x.is_finite()) || !k.iter().all(|x| x.is_finite()) {
         return Err(DesignError::NoStabilisingSolution {
             reason: "the solution overflowed when unscaled".into(),
@@ -663,6 +694,7 @@ pub fn solve_care(
         diagnostics: CareDiagnostics {
             relative_residual: rel,
             initial_relative_residual: refined.initial,
+            residual_floor: floor,
             iterations: sign.iterations + refined.steps,
             sign_iterations: sign.iterations,
             newton_iterations: refined.steps,

@@ -126,7 +126,9 @@ pub(crate) fn hamiltonian_sign(
 }
 
 /// S from sign(H): least-squares solution of [Z₁₂; Z₂₂ + I]·S = −[Z₁₁ + I; Z₂₁].
-pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
+/// Also returns σ_min/σ_max of the system matrix: a small value means an ill-conditioned
+/// basis of the stable subspace (an ill-conditioned CARE), which Newton's method then refines.
+pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64), DesignError> {
     let n = z.nrows() / 2;
     let mut m = DMatrix::zeros(2 * n, n);
     let mut rhs = DMatrix::zeros(2 * n, n);
@@ -148,12 +150,12 @@ pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<DMatrix<f64>, Design
     })?;
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
-    if smin.is_nan() || smin <= 1e3 * f64::EPSILON * n as f64 * smax {
+    if smin.is_nan() || smin <= 0.0 || smax.is_nan() || !smax.is_finite() {
         return Err(DesignError::NoStabilisingSolution {
             reason: format!(
                 "the stable invariant subspace of the Hamiltonian is not a graph over the states \
-                 (σ_min/σ_max = {:e} of [Z₁₂; Z₂₂ + I]); typically an unstable mode that is uncontrollable",
-                smin / smax
+                 ([Z₁₂; Z₂₂ + I] has singular values from {smin:e} to {smax:e}); typically an \
+                 unstable mode that is uncontrollable"
             ),
         });
     }
@@ -167,5 +169,5 @@ pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<DMatrix<f64>, Design
             reason: "the solution from the sign function is not finite".into(),
         });
     }
-    Ok((&s + s.transpose()) * 0.5)
+    Ok(((&s + s.transpose()) * 0.5, smin / smax))
 }
