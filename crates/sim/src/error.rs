@@ -43,6 +43,37 @@ pub enum SimError {
         /// Time series handed in by the caller.
         got: usize,
     },
+
+    /// The scenario text is not valid TOML or does not match the scenario
+    /// format (unknown key, wrong type, missing field).
+    #[error("scenario: {message}")]
+    Scenario {
+        /// The parser's message, naming the key and the line.
+        message: String,
+    },
+
+    /// The LQR design of the scenario's controller failed (eqs. 20–23).
+    #[error("controller design: {message}")]
+    Design {
+        /// The design tool's message.
+        message: String,
+    },
+
+    /// The flight controller rejected its settings.
+    #[error("controller settings: {message}")]
+    Controller {
+        /// The controller's message, naming the field.
+        message: String,
+    },
+
+    /// The closed loop left the region where the simulation means anything.
+    #[error("simulation diverged at t = {t_s:.4} s: {reason}")]
+    Diverged {
+        /// Simulated time of the failure, s.
+        t_s: f64,
+        /// What happened (non-finite state, pitch at the Euler singularity...).
+        reason: String,
+    },
 }
 
 impl SimError {

@@ -1,19 +1,65 @@
 //! # hexadob-sim: the nonlinear hexarotor simulator
 //!
-//! Work in progress: vehicle, plant, actuators, disturbances and scenarios land here.
+//! The paper's evidence is simulation (section 5). This crate runs the flight
+//! code of `hexadob-control` against a nonlinear rigid-body attitude plant on a
+//! spherical joint (section 2, eqs. 1–13), with the actuators, uncertainty,
+//! disturbances, references and sensors a scenario file describes, and
+//! measures the run: tracking errors, ultimate bounds, and how well the
+//! observer's Δ̂ follows the true total disturbance Δ of eq. 26.
+//!
+//! | module | holds |
+//! |---|---|
+//! | [`vehicle`] | Table 1 parameters, V of eq. 11, rotor torques of eq. 9 |
+//! | [`plant`] | quaternion attitude (eq. 2), Euler's equation (eq. 4), RK4, Euler angles (eq. 1) |
+//! | [`rotors`] | rotor speed limits and first-order motor lag |
+//! | [`disturbance`] | w(t): eq. 48 sines, constants, steps, gusts, series |
+//! | [`sensors`] | gyro noise and bias, attitude noise, delay |
+//! | [`scenario`] | the TOML scenario format |
+//! | [`controllers`] | the scenario's controller design and flight code (f64/f32) |
+//! | [`run`] | the closed loop and the true Δ (eq. 26) |
+//! | [`metrics`] | errors, ultimate bounds, estimate quality |
+//!
+//! ```
+//! use hexadob_sim::{Scenario, Simulation};
+//! let scenario = Scenario::from_toml_str(r#"
+//!     name = "short case 3 hover"
+//!     [uncertainty]
+//!     input_gain_scale = [1.9, 1.9, 1.9]
+//!     [[disturbance.sine]]
+//!     amplitude = [70.0, 60.0, 5000.0]
+//!     frequency_rad_s = [1.2, 1.2, 0.5]
+//!     [controller]
+//!     kind = "lqr+dob"
+//!     [simulation]
+//!     duration_s = 0.5
+//! "#)?;
+//! let mut sim = Simulation::new(&scenario, &[])?;
+//! let out = sim.run(true, |_| {})?;
+//! assert_eq!(out.metrics.steps, 500);
+//! assert!(out.metrics.axes.phi.max_abs_err_deg < 1e-3);
+//! # Ok::<(), hexadob_sim::SimError>(())
+//! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod controllers;
 pub mod disturbance;
 pub mod error;
+pub mod metrics;
 pub mod plant;
 pub mod rotors;
+pub mod run;
+pub mod scenario;
 pub mod sensors;
 pub mod vehicle;
 
+pub use controllers::ControllerDesign;
 pub use disturbance::{Disturbance, DisturbanceSettings, Entry, TimeSeries};
 pub use error::SimError;
+pub use metrics::{AxisMetrics, Metrics};
 pub use plant::{AttitudeState, Plant};
 pub use rotors::{RotorBank, RotorSettings};
+pub use run::{RunOutput, Sample, Simulation};
+pub use scenario::Scenario;
 pub use sensors::{SensorSettings, Sensors};
 pub use vehicle::{VehicleParams, VehicleScales};

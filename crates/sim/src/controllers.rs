@@ -1,0 +1,218 @@
+//! The scenario's controller: its design (LQR gain from `hexadob-design`, or
+//! the PID baseline's gains) and the flight code in f64 or f32.
+//!
+//! - `lqr` and `lqr+dob`: K from the CARE of eqs. 20–23 with Q = diag(q_diag),
+//!   r = diag(r_diag) on the model of eq. 16 with the *nominal* V^N; `lqr+dob`
+//!   enables the observer of eqs. 28–34 with bandwidths g.
+//! - `pid`: per-axis gains placing a triple pole at −ω_c on the nominal axis
+//!   (see `hexadob_control::pid`); no observer.
+
+use crate::error::SimError;
+use crate::scenario::{ActuatorModel, ControllerKind, ObserverStartName, Precision, Scenario};
+use hexadob_control::{
+    Attitude, AttitudeController, ControllerSettings, FeedbackLaw, Measurement, MixerLimits,
+    ObserverSettings, ObserverStart, PidGains, Real, Reference, RotorGeometry,
+};
+use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
+use hexadob_design::riccati::CareSettings;
+use nalgebra::{Complex, SMatrix, Vector3};
+
+/// The gain the controller flies with, and how it was obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerDesign {
+    /// The law.
+    pub kind: ControllerKind,
+    /// K (3×9) of u = −K·x (eq. 22); for PID the equivalent diagonal gain.
+    pub k: SMatrix<f64, 3, 9>,
+    /// Eigenvalues of A − B·K (eq. 24) for the nominal model.
+    pub closed_loop_poles: Vec<Complex<f64>>,
+    /// Relative CARE residual of the LQR solve (`None` for PID).
+    pub care_relative_residual: Option<f64>,
+    /// V^N (eq. 11) of the nominal vehicle.
+    pub v_nominal: Vector3<f64>,
+    /// Observer bandwidths g, rad/s (used by `lqr+dob`).
+    pub observer_bandwidth_rad_s: Vector3<f64>,
+}
+
+impl ControllerDesign {
+    /// Designs the scenario's controller on the nominal vehicle.
+    pub fn for_scenario(scenario: &Scenario) -> Result<Self, SimError> {
+        let c = &scenario.controller;
+        let v_nominal = scenario.vehicle.v_diag();
+        let design_err = |e: hexadob_design::DesignError| SimError::Design {
+            message: e.to_string(),
+        };
+        let (k, poles, residual) = match c.kind {
+            ControllerKind::Lqr | ControllerKind::LqrDob => {
+                let q = SMatrix::<f64, 9, 9>::from_diagonal(&c.q_diag.into());
+                let r = SMatrix::<f64, 3, 3>::from_diagonal(&c.r_diag.into());
+                let d = design_attitude_lqr(
+                    &v_nominal,
+                    &q,
+                    &r,
+                    InputUnits::RotorSpeedSquared,
+                    &CareSettings::default(),
+                )
+                .map_err(design_err)?;
+                (
+                    d.k,
+                    d.closed_loop_poles.clone(),
+                    Some(d.diagnostics.relative_residual),
+                )
+            }
+            ControllerKind::Pid => {
+                let gains = PidGains::pole_placement(&v_nominal, &c.pid_bandwidth_rad_s.into())
+                    .map_err(|e| SimError::Controller {
+                        message: e.to_string(),
+                    })?;
+                let k = gains.to_gain_matrix();
+                let (a, b) = attitude_model(&v_nominal).map_err(design_err)?;
+                let poles = (a - b * k).complex_eigenvalues().iter().copied().collect();
+                (k, poles, None)
+            }
+        };
+        Ok(Self {
+            kind: c.kind,
+            k,
+            closed_loop_poles: poles,
+            care_relative_residual: residual,
+            v_nominal,
+            observer_bandwidth_rad_s: c.observer_bandwidth_rad_s.into(),
+        })
+    }
+}
+
+/// What the simulator needs from one controller step, in f64 whatever the
+/// flight code's precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutput {
+    /// u (eq. 18).
+    pub u: Vector3<f64>,
+    /// The input delivered after the mixer.
+    pub u_applied: Vector3<f64>,
+    /// Commanded ω_i².
+    pub omega_sq: [f64; 6],
+    /// Δ̂ (eq. 30).
+    pub delta_hat: Vector3<f64>,
+    /// r.
+    pub r_rad: Vector3<f64>,
+    /// r̈.
+    pub r_ddot_rad_s2: Vector3<f64>,
+    /// The mixer limited thrust or torque.
+    pub thrust_or_torque_limited: bool,
+    /// Rotors whose demand lay outside the limits (bit mask).
+    pub saturated_rotors: u8,
+    /// The controller's pitch-singularity flag.
+    pub near_singularity: bool,
+}
+
+/// The flight controller in the scenario's precision.
+#[derive(Debug, Clone)]
+pub enum FlightController {
+    /// Double precision.
+    F64(Box<AttitudeController<f64>>),
+    /// Single precision, as on a microcontroller.
+    F32(Box<AttitudeController<f32>>),
+}
+
+fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> ControllerSettings<T> {
+    let c = &scenario.controller;
+    let v = design.v_nominal.map(T::lit);
+    let law = FeedbackLaw::Lqr(design.k.map(T::lit));
+    let mixer = match scenario.actuators.model {
+        ActuatorModel::Ideal => None,
+        ActuatorModel::Rotors => Some((
+            RotorGeometry::hexarotor_eq9(),
+            MixerLimits {
+                speed_min_rad_s: T::lit(scenario.actuators.speed_min_rad_s),
+                speed_max_rad_s: T::lit(scenario.actuators.speed_max_rad_s),
+            },
+        )),
+    };
+    ControllerSettings {
+        law,
+        observer: ObserverSettings {
+            g_obs_rad_s: design.observer_bandwidth_rad_s.map(T::lit),
+            v_nominal: v,
+            discretization: c.discretization.into(),
+            enabled: c.kind == ControllerKind::LqrDob,
+        },
+        observer_start: match c.observer_start {
+            ObserverStartName::Zero => ObserverStart::Zero,
+            ObserverStartName::Bumpless => ObserverStart::Bumpless,
+        },
+        integral_limit_rad_s: Vector3::repeat(T::lit(c.integral_limit_rad_s)),
+        freeze_integral_on_saturation: true,
+        pitch_guard_rad: T::lit(c.pitch_guard_deg.to_radians()),
+        prefilter_time_constant_s: Some(
+            Vector3::from(scenario.reference.prefilter_time_constant_s).map(T::lit),
+        ),
+        mixer,
+    }
+}
+
+fn step_generic<T: Real>(
+    c: &mut AttitudeController<T>,
+    eta: &Vector3<f64>,
+    omega: &Vector3<f64>,
+    p: &Vector3<f64>,
+    u_t: f64,
+    h: f64,
+) -> StepOutput {
+    let m = Measurement {
+        attitude: Attitude::Euler {
+            eta_rad: eta.map(T::lit),
+        },
+        omega_b_rad_s: omega.map(T::lit),
+    };
+    let cmd = c.step(&m, &Reference::hold(p.map(T::lit), T::lit(u_t)), T::lit(h));
+    let w = |v: Vector3<T>| v.map(|x| x.to_f64());
+    let mut omega_sq = [0.0; 6];
+    for (o, x) in omega_sq.iter_mut().zip(cmd.omega_sq.iter()) {
+        *o = x.to_f64();
+    }
+    StepOutput {
+        u: w(cmd.u),
+        u_applied: w(cmd.u_applied),
+        omega_sq,
+        delta_hat: w(cmd.delta_hat),
+        r_rad: w(cmd.reference.r_rad),
+        r_ddot_rad_s2: w(cmd.reference.r_ddot_rad_s2),
+        thrust_or_torque_limited: cmd.flags.thrust_limited || cmd.flags.torque_limited(),
+        saturated_rotors: cmd.flags.saturated_rotors,
+        near_singularity: cmd.flags.near_singularity,
+    }
+}
+
+impl FlightController {
+    /// Builds the flight code for a scenario and its design.
+    pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
+        let err = |e: hexadob_control::SettingsError| SimError::Controller {
+            message: e.to_string(),
+        };
+        Ok(match scenario.controller.precision {
+            Precision::F64 => Self::F64(Box::new(
+                AttitudeController::new(settings::<f64>(scenario, design)).map_err(err)?,
+            )),
+            Precision::F32 => Self::F32(Box::new(
+                AttitudeController::new(settings::<f32>(scenario, design)).map_err(err)?,
+            )),
+        })
+    }
+
+    /// One controller step with measured η, Ω, setpoint p (rad) and collective u_T.
+    #[inline]
+    pub fn step(
+        &mut self,
+        eta: &Vector3<f64>,
+        omega: &Vector3<f64>,
+        p: &Vector3<f64>,
+        u_t: f64,
+        h: f64,
+    ) -> StepOutput {
+        match self {
+            Self::F64(c) => step_generic(c, eta, omega, p, u_t, h),
+            Self::F32(c) => step_generic(c, eta, omega, p, u_t, h),
+        }
+    }
+}

@@ -1,0 +1,380 @@
+//! A closed-loop run: the flight controller of `hexadob-control` against the
+//! nonlinear plant, sample by sample.
+//!
+//! Per controller step k (period h = 1/rate, t_k = k·h):
+//!
+//! 1. the sensors read the true η (eq. 1, from the quaternion) and Ω;
+//! 2. the controller steps (prefilter eq. 47, LQR eq. 22, observer eqs. 31–33,
+//!    mixer eqs. 8–10) and returns u, the applied input and Δ̂;
+//! 3. the actuators take the command: `ideal` applies τ = J·V·(u + w_in) with
+//!    the *true* J and V = diag(s)·V(true vehicle); `rotors` sends the ω² to the
+//!    rotor bank (limits, motor lag) and τ = s∘τ_eq9(ω²(t)) with the true b, k,
+//!    d; a torque-entry disturbance adds w in N·m (eq. 13 read literally), an
+//!    input-entry one adds J·V·w (PAPER-NOTES);
+//! 4. the true total disturbance of eq. 26, Δ = (V^N)⁻¹·ẍ1 − u_applied, is
+//!    evaluated exactly from the plant's own derivative at t_k: Ω̇ from
+//!    Euler's equation (eq. 4), η̈ = W·Ω̇ + Ẇ·Ω, ẍ1 = η̈ − r̈;
+//! 5. the plant advances over h by `plant_steps_per_control` RK4 steps.
+//!
+//! The run stops with [`SimError::Diverged`] when the state stops being
+//! finite or |θ| reaches `max_abs_pitch_deg` (the Euler-angle error model is
+//! singular at 90°, Remark 5).
+
+use crate::controllers::{ControllerDesign, FlightController};
+use crate::disturbance::{Disturbance, Entry, TimeSeries};
+use crate::error::SimError;
+use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
+use crate::plant::{angular_acceleration_b, euler_accelerations, AttitudeState, Plant};
+use crate::rotors::RotorBank;
+use crate::scenario::{ActuatorModel, Scenario};
+use crate::sensors::Sensors;
+use crate::vehicle::VehicleParams;
+use nalgebra::{UnitQuaternion, Vector3};
+use std::time::Instant;
+
+/// One recorded controller sample (one row of `timeseries.csv`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// True attitude η (eq. 1), deg.
+    pub eta_deg: [f64; 3],
+    /// Reference r, deg.
+    pub ref_deg: [f64; 3],
+    /// True tracking error η − r, deg.
+    pub err_deg: [f64; 3],
+    /// u = u_LQR + u_dist (eq. 18), rad²/s².
+    pub u: [f64; 3],
+    /// Δ̂ = −u_dist (eq. 30), rad²/s².
+    pub delta_hat: [f64; 3],
+    /// True total disturbance Δ (eq. 26), rad²/s².
+    pub delta: [f64; 3],
+    /// External disturbance w(t) (rad²/s² for `input`, N·m for `torque`).
+    pub w: [f64; 3],
+    /// Rotor speeds, rad/s (zero unless rotors are modelled).
+    pub rotor_speed_rad_s: [f64; 6],
+}
+
+/// Names of the leading columns of `timeseries.csv`, in order.
+pub const TIMESERIES_COLUMNS: [&str; 22] = [
+    "t_s",
+    "phi_deg",
+    "theta_deg",
+    "psi_deg",
+    "ref_phi_deg",
+    "ref_theta_deg",
+    "ref_psi_deg",
+    "err_phi_deg",
+    "err_theta_deg",
+    "err_psi_deg",
+    "u_phi",
+    "u_theta",
+    "u_psi",
+    "dhat_phi",
+    "dhat_theta",
+    "dhat_psi",
+    "delta_phi",
+    "delta_theta",
+    "delta_psi",
+    "w_phi",
+    "w_theta",
+    "w_psi",
+];
+
+/// Names of the rotor-speed columns that follow when rotors are modelled.
+pub const ROTOR_COLUMNS: [&str; 6] = [
+    "omega1_rad_s",
+    "omega2_rad_s",
+    "omega3_rad_s",
+    "omega4_rad_s",
+    "omega5_rad_s",
+    "omega6_rad_s",
+];
+
+impl Sample {
+    /// The 22 leading values, in the order of [`TIMESERIES_COLUMNS`].
+    pub fn leading_values(&self) -> [f64; 22] {
+        let mut v = [0.0; 22];
+        v[0] = self.t_s;
+        let groups = [
+            &self.eta_deg,
+            &self.ref_deg,
+            &self.err_deg,
+            &self.u,
+            &self.delta_hat,
+            &self.delta,
+            &self.w,
+        ];
+        for (g, values) in groups.iter().enumerate() {
+            v[1 + 3 * g..4 + 3 * g].copy_from_slice(&values[..]);
+        }
+        v
+    }
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// Recorded samples (every `output_every`-th controller sample), empty if
+    /// the run was not recorded.
+    pub samples: Vec<Sample>,
+    /// The metrics of the whole run.
+    pub metrics: Metrics,
+    /// Whether rotor speeds are modelled (and recorded).
+    pub rotors_modelled: bool,
+}
+
+/// A scenario ready to run.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    scenario: Scenario,
+    design: ControllerDesign,
+    controller: FlightController,
+    plant: Plant,
+    rotors: Option<RotorBank>,
+    disturbance: Disturbance,
+    sensors: Sensors,
+    /// True vehicle.
+    truth: VehicleParams,
+    /// s∘V(true vehicle), rad/s² per rad²/s².
+    v_true: Vector3<f64>,
+    /// Diagonal of the true J, kg·m².
+    j_true: Vector3<f64>,
+    /// V^N, the controller's model.
+    v_nominal: Vector3<f64>,
+    /// s, the input-gain scale.
+    gain_scale: Vector3<f64>,
+    /// Collective u_T for hover: m·g/b of the nominal vehicle.
+    u_t: f64,
+}
+
+impl Simulation {
+    /// Builds the run: designs the controller (LQR, eqs. 20–23), the true
+    /// vehicle, actuators, disturbance (with `series` data in the order of
+    /// `[[disturbance.series]]`) and sensors.
+    pub fn new(scenario: &Scenario, series: &[TimeSeries]) -> Result<Self, SimError> {
+        scenario.validate()?;
+        let design = ControllerDesign::for_scenario(scenario)?;
+        let controller = FlightController::new(scenario, &design)?;
+        let truth = scenario.vehicle.scaled(&scenario.uncertainty.vehicle);
+        truth.validate_at("uncertainty.vehicle (true vehicle)")?;
+        let gain_scale = Vector3::from(scenario.uncertainty.input_gain_scale);
+        let v_true = gain_scale.component_mul(&truth.v_diag());
+        let j_true = truth.inertia_diag_kg_m2();
+        let sim = &scenario.simulation;
+        let eta0 = Vector3::from(sim.initial_attitude_deg).map(f64::to_radians);
+        let omega0 = Vector3::from(sim.initial_rate_deg_s).map(f64::to_radians);
+        let state = AttitudeState {
+            q_ib: UnitQuaternion::from_euler_angles(eta0[0], eta0[1], eta0[2]),
+            omega_b_rad_s: omega0,
+        };
+        let plant = Plant::new(j_true, state);
+        let hover_sq = scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
+        let rotors = match scenario.actuators.model {
+            ActuatorModel::Ideal => None,
+            ActuatorModel::Rotors => Some(RotorBank::uniform(
+                scenario.actuators.rotor_settings(),
+                hover_sq,
+            )?),
+        };
+        let h = 1.0 / scenario.controller.rate_hz;
+        let disturbance =
+            Disturbance::build(&scenario.disturbance, sim.duration_s + 2.0 * h, series)?;
+        let sensors = Sensors::new(&scenario.sensors)?;
+        Ok(Self {
+            scenario: scenario.clone(),
+            v_nominal: scenario.vehicle.v_diag(),
+            design,
+            controller,
+            plant,
+            rotors,
+            disturbance,
+            sensors,
+            truth,
+            v_true,
+            j_true,
+            gain_scale,
+            u_t: 6.0 * hover_sq,
+        })
+    }
+
+    /// The controller design used (K, closed-loop poles, residual).
+    pub fn design(&self) -> &ControllerDesign {
+        &self.design
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The true vehicle's input gain s∘V(true), the V the plant really has.
+    pub fn v_true(&self) -> Vector3<f64> {
+        self.v_true
+    }
+
+    /// Body torque at time `t_s` (inside step k started at `t_k`), N·m.
+    #[inline]
+    fn torque_b_nm(&self, t_s: f64, t_k: f64, u_applied: &Vector3<f64>) -> Vector3<f64> {
+        let w = self.disturbance.value(t_s);
+        let (w_in, w_tq) = match self.disturbance.entry() {
+            Entry::Input => (w, Vector3::zeros()),
+            Entry::Torque => (Vector3::zeros(), w),
+        };
+        let actuators = match &self.rotors {
+            None => self
+                .j_true
+                .component_mul(&self.v_true.component_mul(u_applied)),
+            Some(bank) => {
+                let omega_sq = bank.omega_sq_at(t_s - t_k);
+                self.gain_scale
+                    .component_mul(&self.truth.rotor_torques_b_nm(&omega_sq))
+            }
+        };
+        actuators + self.j_true.component_mul(&self.v_true.component_mul(&w_in)) + w_tq
+    }
+
+    /// Runs the scenario. With `record`, every `output_every`-th sample is
+    /// kept; `progress` is called with the fraction done about a hundred times.
+    pub fn run(
+        &mut self,
+        record: bool,
+        mut progress: impl FnMut(f64),
+    ) -> Result<RunOutput, SimError> {
+        let started = Instant::now();
+        let sim = self.scenario.simulation;
+        let h = 1.0 / self.scenario.controller.rate_hz;
+        let steps = (sim.duration_s * self.scenario.controller.rate_hz).round() as u64;
+        let substeps = sim.plant_steps_per_control;
+        let hp = h / f64::from(substeps);
+        let output_every = u64::from(sim.output_every);
+        let max_pitch_rad = sim.max_abs_pitch_deg.to_radians();
+        let mut acc = MetricsAccumulator::new(sim.settle_time_s());
+        let mut samples = Vec::with_capacity(if record {
+            (steps / output_every + 1) as usize
+        } else {
+            0
+        });
+        let report_every = (steps / 100).max(1);
+
+        for k in 0..steps {
+            let t_k = k as f64 * h;
+            let state = self.plant.state;
+            let eta = state.euler_zyx_rad();
+            let omega = state.omega_b_rad_s;
+            let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
+            let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
+            let out = self
+                .controller
+                .step(&eta_meas, &omega_meas, &p, self.u_t, h);
+            if let Some(bank) = self.rotors.as_mut() {
+                bank.command(&out.omega_sq);
+            }
+
+            // Eq. 26 from the plant's own derivative at t_k.
+            let tau = self.torque_b_nm(t_k, t_k, &out.u_applied);
+            let omega_dot = angular_acceleration_b(&self.j_true, &omega, &tau);
+            let eta_ddot = euler_accelerations(&eta, &omega, &omega_dot);
+            let x1_ddot = eta_ddot - out.r_ddot_rad_s2;
+            let delta = x1_ddot.component_div(&self.v_nominal) - out.u_applied;
+
+            let err_rad = wrap_angles(eta - out.r_rad);
+            let err_deg = err_rad.map(f64::to_degrees);
+            acc.add(&MetricSample {
+                t_s: t_k,
+                err_deg: err_deg.into(),
+                delta_hat: out.delta_hat.into(),
+                delta: delta.into(),
+                u: out.u.into(),
+                saturated: out.thrust_or_torque_limited,
+                rotor_limited: out.saturated_rotors != 0,
+                near_singularity: out.near_singularity,
+            });
+            if record && k % output_every == 0 {
+                samples.push(Sample {
+                    t_s: t_k,
+                    eta_deg: eta.map(f64::to_degrees).into(),
+                    ref_deg: out.r_rad.map(f64::to_degrees).into(),
+                    err_deg: err_deg.into(),
+                    u: out.u.into(),
+                    delta_hat: out.delta_hat.into(),
+                    delta: delta.into(),
+                    w: self.disturbance.value(t_k).into(),
+                    rotor_speed_rad_s: self
+                        .rotors
+                        .as_ref()
+                        .map(|b| b.speed_rad_s())
+                        .unwrap_or([0.0; 6]),
+                });
+            }
+
+            // Plant over [t_k, t_k + h].
+            for j in 0..substeps {
+                let t0 = t_k + f64::from(j) * hp;
+                let u_applied = out.u_applied;
+                let this = &*self;
+                let mut plant = this.plant;
+                plant.step_rk4(t0, hp, |t, _s| this.torque_b_nm(t, t_k, &u_applied));
+                self.plant = plant;
+            }
+            if let Some(bank) = self.rotors.as_mut() {
+                bank.advance(h);
+            }
+            self.check_divergence(t_k + h, max_pitch_rad)?;
+            if k % report_every == 0 {
+                progress(k as f64 / steps as f64);
+            }
+        }
+        progress(1.0);
+        let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
+        Ok(RunOutput {
+            samples,
+            metrics,
+            rotors_modelled: self.rotors.is_some(),
+        })
+    }
+
+    fn check_divergence(&self, t_s: f64, max_pitch_rad: f64) -> Result<(), SimError> {
+        let s = &self.plant.state;
+        let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
+            && s.omega_b_rad_s.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(SimError::Diverged {
+                t_s,
+                reason: "the vehicle state became non-finite (NaN or infinite): the closed loop is unstable".into(),
+            });
+        }
+        let theta = s.euler_zyx_rad()[1];
+        if theta.abs() >= max_pitch_rad {
+            return Err(SimError::Diverged {
+                t_s,
+                reason: format!(
+                    "pitch reached {:.2} deg, beyond max_abs_pitch_deg = {:.2}: the Euler-angle \
+                     error model is singular at 90 deg (Assumption 2, Remark 5)",
+                    theta.to_degrees(),
+                    max_pitch_rad.to_degrees()
+                ),
+            });
+        }
+        let rate = s.omega_b_rad_s.amax();
+        if rate > 1.0e4 {
+            return Err(SimError::Diverged {
+                t_s,
+                reason: format!("body rate reached {rate:.3e} rad/s: the closed loop is unstable"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Wraps each angle to (−π, π].
+fn wrap_angles(v: Vector3<f64>) -> Vector3<f64> {
+    v.map(|a| {
+        let pi = std::f64::consts::PI;
+        let mut x = (a + pi).rem_euclid(2.0 * pi) - pi;
+        if x <= -pi {
+            x += 2.0 * pi;
+        }
+        x
+    })
+}

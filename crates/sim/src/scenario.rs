@@ -1,0 +1,685 @@
+//! The scenario file: one TOML document describing a whole simulated test.
+//!
+//! Sections (every key carries its unit; unknown keys are errors):
+//!
+//! | section | holds | default |
+//! |---|---|---|
+//! | `[vehicle]` | the *nominal* vehicle the controller is designed for (Table 1) | Table 1 |
+//! | `[actuators]` | `model = "ideal"` (J⁻¹τ = V·u reaches the plant, as in the paper) or `"rotors"` (mixer, speed limits, motor lag) | ideal |
+//! | `[uncertainty]` | the true vehicle: `input_gain_scale` s (V = diag(s)·V, the paper's V^Δ = 0.9·V^N is s = 1.9) and physical scales of J, b, k, d, m | none |
+//! | `[disturbance]` | w(t): sines (eq. 48), constants, steps, gusts, CSV series; `entry = "input"` or `"torque"` | none |
+//! | `[sensors]` | gyro noise and bias, attitude noise, delay in samples | perfect |
+//! | `[reference]` | `kind = "hover"` or `"square"` (eq. 47 through the prefilter) | hover at 0 |
+//! | `[controller]` | `kind = "lqr"`, `"lqr+dob"` or `"pid"`; Q, r of Table 2, observer bandwidths, rate, discretisation, precision | Table 2, lqr+dob |
+//! | `[simulation]` | duration, plant steps per control step, initial attitude, output decimation, settle time | 30 s |
+//!
+//! The square-wave defaults follow PAPER-NOTES.md: amplitude (20°, 20°, 30°),
+//! period (8 s, 8 s, 16 s), each starting at +amplitude at t = 0, filtered by
+//! 1/(s + 1)² from rest. The ultimate bound is measured from `settle_time_s`,
+//! by default half the duration.
+//!
+//! [`Scenario::from_toml_str`] parses and validates; [`Scenario::to_toml_string`]
+//! writes a complete, editable file back.
+
+use crate::disturbance::DisturbanceSettings;
+use crate::error::{require_each, require_finite, require_positive, SimError};
+use crate::rotors::RotorSettings;
+use crate::sensors::SensorSettings;
+use crate::vehicle::{VehicleParams, VehicleScales};
+use serde::{Deserialize, Serialize};
+
+/// A complete scenario.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, used in reports (default empty).
+    #[serde(default)]
+    pub name: String,
+    /// One line saying what the scenario shows (default empty).
+    #[serde(default)]
+    pub description: String,
+    /// Nominal vehicle (Table 1).
+    #[serde(default)]
+    pub vehicle: VehicleParams,
+    /// Actuator model.
+    #[serde(default)]
+    pub actuators: ActuatorSection,
+    /// The true vehicle's deviation from the nominal one.
+    #[serde(default)]
+    pub uncertainty: UncertaintySection,
+    /// External disturbance w(t).
+    #[serde(default)]
+    pub disturbance: DisturbanceSettings,
+    /// Sensor imperfections.
+    #[serde(default)]
+    pub sensors: SensorSettings,
+    /// Attitude reference.
+    #[serde(default)]
+    pub reference: ReferenceSection,
+    /// Controller.
+    #[serde(default)]
+    pub controller: ControllerSection,
+    /// Run length and integration.
+    #[serde(default)]
+    pub simulation: SimulationSection,
+}
+
+/// Which actuator model the plant uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ActuatorModel {
+    /// u reaches the plant as J·V·u (the paper).
+    #[default]
+    Ideal,
+    /// The mixer turns (u_T, u) into six rotor speeds within limits, with an
+    /// optional motor lag; torques come from eq. 9 with the true b, k, d.
+    Rotors,
+}
+
+/// `[actuators]`.
+///
+/// Keys: `model` (`"ideal"` | `"rotors"`, default ideal), and for rotors
+/// `speed_min_rad_s` (default 0), `speed_max_rad_s` (default 10000),
+/// `motor_time_constant_s` (default 0, no lag).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSection {
+    /// The model.
+    #[serde(default)]
+    pub model: ActuatorModel,
+    /// Lowest rotor speed ω_min, rad/s (rotors only).
+    #[serde(default)]
+    pub speed_min_rad_s: f64,
+    /// Highest rotor speed ω_max, rad/s (rotors only).
+    #[serde(default = "default_speed_max")]
+    pub speed_max_rad_s: f64,
+    /// First-order motor time constant, s; 0 for none (rotors only).
+    #[serde(default)]
+    pub motor_time_constant_s: f64,
+}
+
+fn default_speed_max() -> f64 {
+    RotorSettings::default().speed_max_rad_s
+}
+
+impl Default for ActuatorSection {
+    fn default() -> Self {
+        let r = RotorSettings::default();
+        Self {
+            model: ActuatorModel::Ideal,
+            speed_min_rad_s: r.speed_min_rad_s,
+            speed_max_rad_s: r.speed_max_rad_s,
+            motor_time_constant_s: r.motor_time_constant_s,
+        }
+    }
+}
+
+impl ActuatorSection {
+    /// The rotor settings of this section.
+    pub fn rotor_settings(&self) -> RotorSettings {
+        RotorSettings {
+            speed_min_rad_s: self.speed_min_rad_s,
+            speed_max_rad_s: self.speed_max_rad_s,
+            motor_time_constant_s: self.motor_time_constant_s,
+        }
+    }
+}
+
+/// `[uncertainty]`: how the true vehicle differs from the nominal one.
+///
+/// Keys: `input_gain_scale` = [1, 1, 1] (s: the true input gain is
+/// diag(s)·V of the true vehicle; 1.9 is the paper's V^Δ = 0.9·V^N), and the
+/// sub-table `[uncertainty.vehicle]` with scales `mass`, `arm`,
+/// `thrust_coeff`, `torque_coeff`, `inertia` = [1, 1, 1] of the true physical
+/// parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySection {
+    /// s of V = diag(s)·V(true vehicle).
+    #[serde(default = "ones3")]
+    pub input_gain_scale: [f64; 3],
+    /// Scales of the true physical parameters.
+    #[serde(default)]
+    pub vehicle: VehicleScales,
+}
+
+impl Default for UncertaintySection {
+    fn default() -> Self {
+        Self {
+            input_gain_scale: ones3(),
+            vehicle: VehicleScales::default(),
+        }
+    }
+}
+
+fn ones3() -> [f64; 3] {
+    [1.0; 3]
+}
+
+/// The shape of the attitude setpoint p(t) fed to the prefilter (eq. 47).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ReferenceKind {
+    /// Constant attitude `attitude_deg`.
+    #[default]
+    Hover,
+    /// Square waves of `amplitude_deg`, `period_s`, `phase_s` about `attitude_deg`.
+    Square,
+}
+
+/// `[reference]`.
+///
+/// Keys: `kind` (`"hover"` | `"square"`), `attitude_deg` = [0, 0, 0] (hover
+/// attitude, or the square waves' centre), `amplitude_deg` = [20, 20, 30],
+/// `period_s` = [8, 8, 16], `phase_s` = [0, 0, 0] (time shift: the wave is
+/// +amplitude for (t + phase) mod period < period/2), and
+/// `prefilter_time_constant_s` = [1, 1, 1] (τ of 1/(τs + 1)², eq. 47).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSection {
+    /// Hover or square waves.
+    #[serde(default)]
+    pub kind: ReferenceKind,
+    /// Hover attitude, or centre of the square waves, deg.
+    #[serde(default)]
+    pub attitude_deg: [f64; 3],
+    /// Square-wave amplitude per axis, deg.
+    #[serde(default = "default_amplitude_deg")]
+    pub amplitude_deg: [f64; 3],
+    /// Square-wave period per axis, s.
+    #[serde(default = "default_period_s")]
+    pub period_s: [f64; 3],
+    /// Square-wave time shift per axis, s.
+    #[serde(default)]
+    pub phase_s: [f64; 3],
+    /// Prefilter time constants τ, s (eq. 47 uses 1 s).
+    #[serde(default = "ones3")]
+    pub prefilter_time_constant_s: [f64; 3],
+}
+
+fn default_amplitude_deg() -> [f64; 3] {
+    [20.0, 20.0, 30.0]
+}
+
+fn default_period_s() -> [f64; 3] {
+    [8.0, 8.0, 16.0]
+}
+
+impl Default for ReferenceSection {
+    fn default() -> Self {
+        Self {
+            kind: ReferenceKind::Hover,
+            attitude_deg: [0.0; 3],
+            amplitude_deg: default_amplitude_deg(),
+            period_s: default_period_s(),
+            phase_s: [0.0; 3],
+            prefilter_time_constant_s: ones3(),
+        }
+    }
+}
+
+impl ReferenceSection {
+    /// The setpoint p(t) in rad, before the prefilter.
+    pub fn setpoint_rad(&self, t_s: f64) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (i, out) in p.iter_mut().enumerate() {
+            let centre = self.attitude_deg[i];
+            let deg = match self.kind {
+                ReferenceKind::Hover => centre,
+                ReferenceKind::Square => {
+                    let period = self.period_s[i];
+                    let phase = (t_s + self.phase_s[i]).rem_euclid(period);
+                    if phase < 0.5 * period {
+                        centre + self.amplitude_deg[i]
+                    } else {
+                        centre - self.amplitude_deg[i]
+                    }
+                }
+            };
+            *out = deg.to_radians();
+        }
+        p
+    }
+
+    /// The largest |pitch| the setpoint can ask for, deg.
+    pub fn max_abs_pitch_deg(&self) -> f64 {
+        match self.kind {
+            ReferenceKind::Hover => self.attitude_deg[1].abs(),
+            ReferenceKind::Square => self.attitude_deg[1].abs() + self.amplitude_deg[1].abs(),
+        }
+    }
+}
+
+/// The controller law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ControllerKind {
+    /// LQR only (eq. 22), Cases 1 and 2.
+    #[serde(rename = "lqr")]
+    Lqr,
+    /// LQR plus the disturbance observer (eq. 18), Case 3.
+    #[default]
+    #[serde(rename = "lqr+dob")]
+    LqrDob,
+    /// Per-axis PID on the same error signals (the classic baseline).
+    #[serde(rename = "pid")]
+    Pid,
+}
+
+/// The observer's discretisation (Remark 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DiscretizationName {
+    /// Forward Euler.
+    Euler,
+    /// Classical RK4.
+    #[default]
+    Rk4,
+    /// Two-step Adams–Bashforth.
+    Ab2,
+}
+
+impl From<DiscretizationName> for hexadob_control::Discretization {
+    fn from(d: DiscretizationName) -> Self {
+        match d {
+            DiscretizationName::Euler => Self::Euler,
+            DiscretizationName::Rk4 => Self::RungeKutta4,
+            DiscretizationName::Ab2 => Self::AdamsBashforth2,
+        }
+    }
+}
+
+/// Floating-point type of the flight code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// Single precision, as on a microcontroller FPU.
+    F32,
+    /// Double precision.
+    #[default]
+    F64,
+}
+
+/// How the observer states start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObserverStartName {
+    /// q1 = q2 = 0.
+    Zero,
+    /// Δ̂(0) = 0 whatever the initial error.
+    #[default]
+    Bumpless,
+}
+
+/// `[controller]`.
+///
+/// Keys: `kind` (`"lqr"` | `"lqr+dob"` | `"pid"`, default lqr+dob),
+/// `q_diag` (9 weights of eq. 20, default Table 2: 700, 700, 700, 1, 1, 1,
+/// 0.002, 0.002, 15), `r_diag` (default 1000, 1000, 1000),
+/// `observer_bandwidth_rad_s` (g of eq. 29, default 1, 2, 5),
+/// `discretization` (`"euler"` | `"rk4"` | `"ab2"`, default rk4),
+/// `rate_hz` (default 1000), `precision` (`"f64"` | `"f32"`),
+/// `pid_bandwidth_rad_s` (triple closed-loop pole of the PID baseline,
+/// default 4, 4, 2), `integral_limit_rad_s` (anti-windup bound on |x3|,
+/// default 1000, i.e. none), `observer_start` (`"bumpless"` | `"zero"`),
+/// `pitch_guard_deg` (default 80).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSection {
+    /// The law.
+    #[serde(default)]
+    pub kind: ControllerKind,
+    /// Diagonal of Q (eq. 20), on (x1, x2, x3).
+    #[serde(default = "table2_q")]
+    pub q_diag: [f64; 9],
+    /// Diagonal of r (eq. 20).
+    #[serde(default = "table2_r")]
+    pub r_diag: [f64; 3],
+    /// Observer bandwidths g (eq. 29), rad/s.
+    #[serde(default = "table2_g")]
+    pub observer_bandwidth_rad_s: [f64; 3],
+    /// Observer discretisation (Remark 8).
+    #[serde(default)]
+    pub discretization: DiscretizationName,
+    /// Controller rate, Hz.
+    #[serde(default = "default_rate_hz")]
+    pub rate_hz: f64,
+    /// f32 or f64 flight code.
+    #[serde(default)]
+    pub precision: Precision,
+    /// PID baseline: triple closed-loop pole per axis, rad/s.
+    #[serde(default = "default_pid_bandwidth")]
+    pub pid_bandwidth_rad_s: [f64; 3],
+    /// Anti-windup bound on |x3|, rad·s.
+    #[serde(default = "default_integral_limit")]
+    pub integral_limit_rad_s: f64,
+    /// Observer start.
+    #[serde(default)]
+    pub observer_start: ObserverStartName,
+    /// |θ| beyond which the controller flags the Euler singularity, deg.
+    #[serde(default = "default_pitch_guard_deg")]
+    pub pitch_guard_deg: f64,
+}
+
+/// Table 2: Q = diag(700, 700, 700, 1, 1, 1, 0.002, 0.002, 15).
+pub fn table2_q() -> [f64; 9] {
+    [700.0, 700.0, 700.0, 1.0, 1.0, 1.0, 0.002, 0.002, 15.0]
+}
+
+/// Table 2: r = diag(1000, 1000, 1000).
+pub fn table2_r() -> [f64; 3] {
+    [1000.0; 3]
+}
+
+/// Table 2: g = (1, 2, 5) rad/s.
+pub fn table2_g() -> [f64; 3] {
+    [1.0, 2.0, 5.0]
+}
+
+fn default_rate_hz() -> f64 {
+    1000.0
+}
+
+fn default_pid_bandwidth() -> [f64; 3] {
+    [4.0, 4.0, 2.0]
+}
+
+fn default_integral_limit() -> f64 {
+    1000.0
+}
+
+fn default_pitch_guard_deg() -> f64 {
+    80.0
+}
+
+impl Default for ControllerSection {
+    fn default() -> Self {
+        Self {
+            kind: ControllerKind::LqrDob,
+            q_diag: table2_q(),
+            r_diag: table2_r(),
+            observer_bandwidth_rad_s: table2_g(),
+            discretization: DiscretizationName::Rk4,
+            rate_hz: default_rate_hz(),
+            precision: Precision::F64,
+            pid_bandwidth_rad_s: default_pid_bandwidth(),
+            integral_limit_rad_s: default_integral_limit(),
+            observer_start: ObserverStartName::Bumpless,
+            pitch_guard_deg: default_pitch_guard_deg(),
+        }
+    }
+}
+
+/// `[simulation]`.
+///
+/// Keys: `duration_s` (default 30), `plant_steps_per_control` (RK4 steps of
+/// the plant per controller step, default 2), `output_every` (record every
+/// n-th controller sample, default 1), `settle_time_s` (start of the
+/// ultimate-bound window, default half the duration), `initial_attitude_deg`
+/// = [0, 0, 0], `initial_rate_deg_s` = [0, 0, 0], `max_abs_pitch_deg`
+/// (divergence guard on the true pitch, default 89).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Simulated time, s.
+    #[serde(default = "default_duration_s")]
+    pub duration_s: f64,
+    /// Plant RK4 steps per controller step.
+    #[serde(default = "default_plant_steps")]
+    pub plant_steps_per_control: u32,
+    /// Record every n-th controller sample.
+    #[serde(default = "default_output_every")]
+    pub output_every: u32,
+    /// Start of the ultimate-bound window, s (default: duration / 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_time_s: Option<f64>,
+    /// Initial roll, pitch, yaw, deg.
+    #[serde(default)]
+    pub initial_attitude_deg: [f64; 3],
+    /// Initial body rates, deg/s.
+    #[serde(default)]
+    pub initial_rate_deg_s: [f64; 3],
+    /// The run stops with an error when |θ| exceeds this, deg.
+    #[serde(default = "default_max_abs_pitch_deg")]
+    pub max_abs_pitch_deg: f64,
+}
+
+fn default_duration_s() -> f64 {
+    30.0
+}
+
+fn default_plant_steps() -> u32 {
+    2
+}
+
+fn default_output_every() -> u32 {
+    1
+}
+
+fn default_max_abs_pitch_deg() -> f64 {
+    89.0
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        Self {
+            duration_s: default_duration_s(),
+            plant_steps_per_control: default_plant_steps(),
+            output_every: default_output_every(),
+            settle_time_s: None,
+            initial_attitude_deg: [0.0; 3],
+            initial_rate_deg_s: [0.0; 3],
+            max_abs_pitch_deg: default_max_abs_pitch_deg(),
+        }
+    }
+}
+
+impl SimulationSection {
+    /// Start of the ultimate-bound window, s.
+    pub fn settle_time_s(&self) -> f64 {
+        self.settle_time_s.unwrap_or(0.5 * self.duration_s)
+    }
+}
+
+/// Largest number of controller steps a scenario may ask for (bounds memory).
+pub const MAX_CONTROL_STEPS: f64 = 5.0e7;
+
+impl Scenario {
+    /// Parses TOML text and validates it. Unknown keys are errors.
+    pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| SimError::Scenario {
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// The scenario as a complete TOML file (every key written out).
+    pub fn to_toml_string(&self) -> Result<String, SimError> {
+        toml::to_string(self).map_err(|e| SimError::Scenario {
+            message: e.to_string(),
+        })
+    }
+
+    /// Checks every section; errors name the field and the reason.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.vehicle.validate_at("vehicle")?;
+        if self.actuators.model == ActuatorModel::Rotors {
+            let rotors = self.actuators.rotor_settings();
+            rotors.validate_at("actuators")?;
+            let hover = self.vehicle.hover_rotor_speed_rad_s();
+            if !(rotors.speed_min_rad_s < hover && hover < rotors.speed_max_rad_s) {
+                return Err(SimError::invalid(
+                    "actuators.speed_max_rad_s",
+                    format!(
+                        "the rotor range [{}, {}] rad/s must contain the hover speed {hover:.1} rad/s",
+                        rotors.speed_min_rad_s, rotors.speed_max_rad_s
+                    ),
+                ));
+            }
+        }
+        require_each(
+            "uncertainty.input_gain_scale",
+            &self.uncertainty.input_gain_scale,
+            require_positive,
+        )?;
+        self.uncertainty
+            .vehicle
+            .validate_at("uncertainty.vehicle")?;
+        self.disturbance.validate_at("disturbance")?;
+        self.sensors.validate_at("sensors")?;
+        self.validate_reference()?;
+        self.validate_controller()?;
+        self.validate_simulation()
+    }
+
+    fn validate_reference(&self) -> Result<(), SimError> {
+        let r = &self.reference;
+        require_each("reference.attitude_deg", &r.attitude_deg, require_finite)?;
+        require_each(
+            "reference.prefilter_time_constant_s",
+            &r.prefilter_time_constant_s,
+            require_positive,
+        )?;
+        if r.kind == ReferenceKind::Square {
+            require_each("reference.amplitude_deg", &r.amplitude_deg, require_finite)?;
+            require_each("reference.period_s", &r.period_s, require_positive)?;
+            require_each("reference.phase_s", &r.phase_s, require_finite)?;
+        }
+        let pitch = r.max_abs_pitch_deg();
+        let guard = self
+            .simulation
+            .max_abs_pitch_deg
+            .min(self.controller.pitch_guard_deg);
+        if pitch >= guard {
+            let field = if r.kind == ReferenceKind::Square && r.amplitude_deg[1] != 0.0 {
+                "reference.amplitude_deg[1]"
+            } else {
+                "reference.attitude_deg[1]"
+            };
+            return Err(SimError::invalid(
+                field,
+                format!(
+                    "asks for a pitch of {pitch} deg, at or beyond the {guard} deg limit of the \
+                     Euler-angle error model (Assumption 2: |theta| < 90 deg)"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), SimError> {
+        let c = &self.controller;
+        for (i, q) in c.q_diag.iter().enumerate() {
+            if !(q.is_finite() && *q >= 0.0) {
+                return Err(SimError::invalid(
+                    format!("controller.q_diag[{i}]"),
+                    format!(
+                        "must be finite and non-negative (Q is positive semi-definite), got {q}"
+                    ),
+                ));
+            }
+        }
+        for (i, r) in c.r_diag.iter().enumerate() {
+            if !(r.is_finite() && *r > 0.0) {
+                return Err(SimError::invalid(
+                    format!("controller.r_diag[{i}]"),
+                    format!("must be positive and finite (r is positive definite), got {r}"),
+                ));
+            }
+        }
+        require_each(
+            "controller.observer_bandwidth_rad_s",
+            &c.observer_bandwidth_rad_s,
+            require_positive,
+        )?;
+        require_positive("controller.rate_hz", c.rate_hz)?;
+        require_each(
+            "controller.pid_bandwidth_rad_s",
+            &c.pid_bandwidth_rad_s,
+            require_positive,
+        )?;
+        require_positive("controller.integral_limit_rad_s", c.integral_limit_rad_s)?;
+        if !(c.pitch_guard_deg > 0.0 && c.pitch_guard_deg < 90.0) {
+            return Err(SimError::invalid(
+                "controller.pitch_guard_deg",
+                format!(
+                    "must lie strictly between 0 and 90, got {}",
+                    c.pitch_guard_deg
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_simulation(&self) -> Result<(), SimError> {
+        let s = &self.simulation;
+        require_positive("simulation.duration_s", s.duration_s)?;
+        let steps = s.duration_s * self.controller.rate_hz;
+        if steps < 1.0 {
+            return Err(SimError::invalid(
+                "simulation.duration_s",
+                format!(
+                    "must last at least one controller period (1/{} s), got {} s",
+                    self.controller.rate_hz, s.duration_s
+                ),
+            ));
+        }
+        if steps > MAX_CONTROL_STEPS {
+            return Err(SimError::invalid(
+                "simulation.duration_s",
+                format!(
+                    "asks for {steps:.0} controller steps, more than the {MAX_CONTROL_STEPS:.0} allowed"
+                ),
+            ));
+        }
+        if s.plant_steps_per_control == 0 || s.plant_steps_per_control > 1000 {
+            return Err(SimError::invalid(
+                "simulation.plant_steps_per_control",
+                format!(
+                    "must be between 1 and 1000, got {}",
+                    s.plant_steps_per_control
+                ),
+            ));
+        }
+        if s.output_every == 0 {
+            return Err(SimError::invalid(
+                "simulation.output_every",
+                "must be at least 1, got 0",
+            ));
+        }
+        if let Some(t) = s.settle_time_s {
+            if !(t.is_finite() && (0.0..s.duration_s).contains(&t)) {
+                return Err(SimError::invalid(
+                    "simulation.settle_time_s",
+                    format!("must lie in [0, duration_s = {}), got {t}", s.duration_s),
+                ));
+            }
+        }
+        require_each(
+            "simulation.initial_attitude_deg",
+            &s.initial_attitude_deg,
+            require_finite,
+        )?;
+        require_each(
+            "simulation.initial_rate_deg_s",
+            &s.initial_rate_deg_s,
+            require_finite,
+        )?;
+        if !(s.max_abs_pitch_deg > 0.0 && s.max_abs_pitch_deg <= 90.0) {
+            return Err(SimError::invalid(
+                "simulation.max_abs_pitch_deg",
+                format!("must lie in (0, 90], got {}", s.max_abs_pitch_deg),
+            ));
+        }
+        if s.initial_attitude_deg[1].abs() >= s.max_abs_pitch_deg {
+            return Err(SimError::invalid(
+                "simulation.initial_attitude_deg[1]",
+                format!(
+                    "initial pitch {} deg is at or beyond max_abs_pitch_deg = {}",
+                    s.initial_attitude_deg[1], s.max_abs_pitch_deg
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
