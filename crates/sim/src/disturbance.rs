@@ -587,4 +587,89 @@ impl Disturbance {
             .iter()
             .fold(Vector3::zeros(), |acc, c| acc + c.value(t_s))
     }
+
+    /// Precomputes what [`Disturbance::fill_stages`] needs to evaluate w at
+    /// the `count` equally spaced times t_k + m·`dt_grid_s`, m = 0..count
+    /// (the RK4 stage times of one controller step).
+    pub fn stage_sampler(&self, dt_grid_s: f64, count: usize) -> StageSampler {
+        let mut offsets = Vec::new();
+        for c in &self.components {
+            if let Component::Sine(s) = c {
+                for m in 0..count {
+                    let dt = m as f64 * dt_grid_s;
+                    let mut sin_m = Vector3::zeros();
+                    let mut cos_m = Vector3::zeros();
+                    for j in 0..3 {
+                        let (sn, cs) = (s.frequency_rad_s[j] * dt).sin_cos();
+                        sin_m[j] = sn;
+                        cos_m[j] = cs;
+                    }
+                    offsets.push((sin_m, cos_m));
+                }
+            }
+        }
+        StageSampler {
+            dt_grid_s,
+            count,
+            offsets,
+        }
+    }
+
+    /// Fills `out[m]` with w(t_k + m·dt_grid) for m = 0..count, as
+    /// [`Disturbance::value`] would, but with one sin/cos pair per sine and
+    /// axis at t_k and the angle-addition formula for the later stages
+    /// (sin(a + b) = sin a·cos b + cos a·sin b), instead of one sin per stage.
+    pub fn fill_stages(&self, sampler: &StageSampler, t_k_s: f64, out: &mut [Vector3<f64>]) {
+        let n = sampler.count.min(out.len());
+        let only_sines = self
+            .components
+            .iter()
+            .all(|c| matches!(c, Component::Sine(_)));
+        for (m, o) in out.iter_mut().enumerate().take(n) {
+            *o = Vector3::zeros();
+            if only_sines {
+                continue;
+            }
+            let t = t_k_s + m as f64 * sampler.dt_grid_s;
+            for c in &self.components {
+                if !matches!(c, Component::Sine(_)) {
+                    *o += c.value(t);
+                }
+            }
+        }
+        let mut sine_index = 0;
+        for c in &self.components {
+            if let Component::Sine(s) = c {
+                for j in 0..3 {
+                    let (sk, ck) = (s.frequency_rad_s[j] * t_k_s + s.phase_rad[j]).sin_cos();
+                    for (m, o) in out.iter_mut().enumerate().take(n) {
+                        let (sin_m, cos_m) = &sampler.offsets[sine_index * sampler.count + m];
+                        o[j] += s.amplitude[j] * (sk * cos_m[j] + ck * sin_m[j]);
+                    }
+                }
+                sine_index += 1;
+            }
+        }
+    }
+}
+
+/// Precomputed offsets for [`Disturbance::fill_stages`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageSampler {
+    dt_grid_s: f64,
+    count: usize,
+    /// (sin ωmΔ, cos ωmΔ) per sine component and stage m, component-major.
+    offsets: Vec<(Vector3<f64>, Vector3<f64>)>,
+}
+
+impl StageSampler {
+    /// The grid spacing, s.
+    pub fn dt_grid_s(&self) -> f64 {
+        self.dt_grid_s
+    }
+
+    /// Number of stage times.
+    pub fn count(&self) -> usize {
+        self.count
+    }
 }

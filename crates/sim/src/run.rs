@@ -140,6 +140,8 @@ pub struct Simulation {
     v_true: Vector3<f64>,
     /// Diagonal of the true J, kg·m².
     j_true: Vector3<f64>,
+    /// J∘V of the true vehicle: torque per unit of u, N·m per rad²/s².
+    jv_true: Vector3<f64>,
     /// V^N, the controller's model.
     v_nominal: Vector3<f64>,
     /// s, the input-gain scale.
@@ -193,6 +195,7 @@ impl Simulation {
             truth,
             v_true,
             j_true,
+            jv_true: j_true.component_mul(&v_true),
             gain_scale,
             u_t: 6.0 * hover_sq,
         })
@@ -213,25 +216,28 @@ impl Simulation {
         self.v_true
     }
 
-    /// Body torque at time `t_s` (inside step k started at `t_k`), N·m.
+    /// Body torque at stage m of the step that started at `t_k` (time
+    /// t_k + m·Δ, Δ = half a plant step), with w(t) taken from `w_stages[m]`, N·m.
     #[inline]
-    fn torque_b_nm(&self, t_s: f64, t_k: f64, u_applied: &Vector3<f64>) -> Vector3<f64> {
-        let w = self.disturbance.value(t_s);
+    fn torque_b_nm(
+        &self,
+        elapsed_s: f64,
+        w: &Vector3<f64>,
+        u_applied: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let (w_in, w_tq) = match self.disturbance.entry() {
-            Entry::Input => (w, Vector3::zeros()),
-            Entry::Torque => (Vector3::zeros(), w),
+            Entry::Input => (*w, Vector3::zeros()),
+            Entry::Torque => (Vector3::zeros(), *w),
         };
         let actuators = match &self.rotors {
-            None => self
-                .j_true
-                .component_mul(&self.v_true.component_mul(u_applied)),
+            None => self.jv_true.component_mul(u_applied),
             Some(bank) => {
-                let omega_sq = bank.omega_sq_at(t_s - t_k);
+                let omega_sq = bank.omega_sq_at(elapsed_s);
                 self.gain_scale
                     .component_mul(&self.truth.rotor_torques_b_nm(&omega_sq))
             }
         };
-        actuators + self.j_true.component_mul(&self.v_true.component_mul(&w_in)) + w_tq
+        actuators + self.jv_true.component_mul(&w_in) + w_tq
     }
 
     /// Runs the scenario. With `record`, every `output_every`-th sample is
@@ -256,12 +262,16 @@ impl Simulation {
             0
         });
         let report_every = (steps / 100).max(1);
+        // w at the RK4 stage times of one controller step: t_k + m·hp/2.
+        let grid = 0.5 * hp;
+        let stages = 2 * substeps as usize + 1;
+        let sampler = self.disturbance.stage_sampler(grid, stages);
+        let mut w_stages = vec![Vector3::zeros(); stages];
+        let mut eta = self.plant.state.euler_zyx_rad();
 
         for k in 0..steps {
             let t_k = k as f64 * h;
-            let state = self.plant.state;
-            let eta = state.euler_zyx_rad();
-            let omega = state.omega_b_rad_s;
+            let omega = self.plant.state.omega_b_rad_s;
             let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
             let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
             let out = self
@@ -270,9 +280,10 @@ impl Simulation {
             if let Some(bank) = self.rotors.as_mut() {
                 bank.command(&out.omega_sq);
             }
+            self.disturbance.fill_stages(&sampler, t_k, &mut w_stages);
 
             // Eq. 26 from the plant's own derivative at t_k.
-            let tau = self.torque_b_nm(t_k, t_k, &out.u_applied);
+            let tau = self.torque_b_nm(0.0, &w_stages[0], &out.u_applied);
             let omega_dot = angular_acceleration_b(&self.j_true, &omega, &tau);
             let eta_ddot = euler_accelerations(&eta, &omega, &omega_dot);
             let x1_ddot = eta_ddot - out.r_ddot_rad_s2;
@@ -299,7 +310,7 @@ impl Simulation {
                     u: out.u.into(),
                     delta_hat: out.delta_hat.into(),
                     delta: delta.into(),
-                    w: self.disturbance.value(t_k).into(),
+                    w: w_stages[0].into(),
                     rotor_speed_rad_s: self
                         .rotors
                         .as_ref()
@@ -308,19 +319,23 @@ impl Simulation {
                 });
             }
 
-            // Plant over [t_k, t_k + h].
+            // Plant over [t_k, t_k + h]: stage times fall on the half-step grid.
+            let u_applied = out.u_applied;
+            let mut plant = self.plant;
             for j in 0..substeps {
-                let t0 = t_k + f64::from(j) * hp;
-                let u_applied = out.u_applied;
-                let this = &*self;
-                let mut plant = this.plant;
-                plant.step_rk4(t0, hp, |t, _s| this.torque_b_nm(t, t_k, &u_applied));
-                self.plant = plant;
+                let t0 = f64::from(j) * hp;
+                plant.step_rk4(t0, hp, |t, _s| {
+                    // t ≥ 0 lies on the grid up to rounding: truncating t/grid + 1/2 rounds it.
+                    let m = ((t / grid + 0.5) as usize).min(stages - 1);
+                    self.torque_b_nm(t, &w_stages[m], &u_applied)
+                });
             }
+            self.plant = plant;
             if let Some(bank) = self.rotors.as_mut() {
                 bank.advance(h);
             }
-            self.check_divergence(t_k + h, max_pitch_rad)?;
+            eta = self.plant.state.euler_zyx_rad();
+            self.check_divergence(t_k + h, &eta, max_pitch_rad)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }
@@ -334,7 +349,12 @@ impl Simulation {
         })
     }
 
-    fn check_divergence(&self, t_s: f64, max_pitch_rad: f64) -> Result<(), SimError> {
+    fn check_divergence(
+        &self,
+        t_s: f64,
+        eta: &Vector3<f64>,
+        max_pitch_rad: f64,
+    ) -> Result<(), SimError> {
         let s = &self.plant.state;
         let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
             && s.omega_b_rad_s.iter().all(|x| x.is_finite());
@@ -344,7 +364,7 @@ impl Simulation {
                 reason: "the vehicle state became non-finite (NaN or infinite): the closed loop is unstable".into(),
             });
         }
-        let theta = s.euler_zyx_rad()[1];
+        let theta = eta[1];
         if theta.abs() >= max_pitch_rad {
             return Err(SimError::Diverged {
                 t_s,
@@ -369,12 +389,17 @@ impl Simulation {
 
 /// Wraps each angle to (−π, π].
 fn wrap_angles(v: Vector3<f64>) -> Vector3<f64> {
+    use std::f64::consts::PI;
     v.map(|a| {
-        let pi = std::f64::consts::PI;
-        let mut x = (a + pi).rem_euclid(2.0 * pi) - pi;
-        if x <= -pi {
-            x += 2.0 * pi;
+        if a > -PI && a <= PI {
+            a
+        } else {
+            let x = a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor();
+            if x <= -PI {
+                x + 2.0 * PI
+            } else {
+                x
+            }
         }
-        x
     })
 }

@@ -227,9 +227,8 @@ impl ReferenceSection {
             let deg = match self.kind {
                 ReferenceKind::Hover => centre,
                 ReferenceKind::Square => {
-                    let period = self.period_s[i];
-                    let phase = (t_s + self.phase_s[i]).rem_euclid(period);
-                    if phase < 0.5 * period {
+                    let cycles = (t_s + self.phase_s[i]) / self.period_s[i];
+                    if cycles - cycles.floor() < 0.5 {
                         centre + self.amplitude_deg[i]
                     } else {
                         centre - self.amplitude_deg[i]

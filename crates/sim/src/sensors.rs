@@ -125,9 +125,21 @@ impl Sensors {
         omega_b_rad_s: &Vector3<f64>,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let s = &self.settings;
-        let mut normal = || -> f64 { StandardNormal.sample(&mut self.rng) };
-        let gyro_noise = Vector3::new(normal(), normal(), normal());
-        let att_noise = Vector3::new(normal(), normal(), normal());
+        let noisy = s
+            .gyro_noise_std_rad_s
+            .iter()
+            .chain(s.attitude_noise_std_rad.iter())
+            .any(|x| *x != 0.0);
+        // Without noise the draws would be multiplied by zero: skip them.
+        let (gyro_noise, att_noise) = if noisy {
+            let mut normal = || -> f64 { StandardNormal.sample(&mut self.rng) };
+            (
+                Vector3::new(normal(), normal(), normal()),
+                Vector3::new(normal(), normal(), normal()),
+            )
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
         let sample = Sample {
             eta_rad: eta_rad + Vector3::from(s.attitude_noise_std_rad).component_mul(&att_noise),
             omega_b_rad_s: omega_b_rad_s

@@ -1,0 +1,156 @@
+//! The scenario format: presets parse, round-trip, and bad input is rejected
+//! with an error that names the field.
+
+use hexadob_sim::{Scenario, SimError, Simulation};
+
+const PRESETS: [(&str, &str); 6] = [
+    (
+        "paper-case1-hover",
+        include_str!("../../../presets/paper-case1-hover.toml"),
+    ),
+    (
+        "paper-case1-aggressive",
+        include_str!("../../../presets/paper-case1-aggressive.toml"),
+    ),
+    (
+        "paper-case2-hover",
+        include_str!("../../../presets/paper-case2-hover.toml"),
+    ),
+    (
+        "paper-case2-aggressive",
+        include_str!("../../../presets/paper-case2-aggressive.toml"),
+    ),
+    (
+        "paper-case3-hover",
+        include_str!("../../../presets/paper-case3-hover.toml"),
+    ),
+    (
+        "paper-case3-aggressive",
+        include_str!("../../../presets/paper-case3-aggressive.toml"),
+    ),
+];
+
+#[test]
+fn paper_presets_parse_and_round_trip() {
+    for (name, text) in PRESETS {
+        let s = Scenario::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.name, name);
+        let again = Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap();
+        assert_eq!(again, s, "{name} does not round-trip");
+    }
+}
+
+#[test]
+fn paper_presets_follow_the_paper_and_paper_notes() {
+    let c1 = Scenario::from_toml_str(PRESETS[0].1).unwrap();
+    assert_eq!(c1.simulation.initial_attitude_deg, [-1.0, 1.0, 0.0]);
+    assert_eq!(c1.uncertainty.input_gain_scale, [1.0; 3]);
+    assert!(c1.disturbance.sine.is_empty());
+    let c3 = Scenario::from_toml_str(PRESETS[5].1).unwrap();
+    assert_eq!(c3.uncertainty.input_gain_scale, [1.9; 3]);
+    assert_eq!(c3.disturbance.sine[0].amplitude, [70.0, 60.0, 5000.0]);
+    assert_eq!(c3.disturbance.sine[0].frequency_rad_s, [1.2, 1.2, 0.5]);
+    assert_eq!(c3.controller.observer_bandwidth_rad_s, [1.0, 2.0, 5.0]);
+    assert_eq!(
+        c3.controller.q_diag,
+        [700.0, 700.0, 700.0, 1.0, 1.0, 1.0, 0.002, 0.002, 15.0]
+    );
+    assert_eq!(c3.reference.amplitude_deg, [20.0, 20.0, 30.0]);
+    assert_eq!(c3.reference.period_s, [8.0, 8.0, 16.0]);
+    assert_eq!(c3.simulation.duration_s, 30.0);
+    // Square waves start at +amplitude and switch at half the period.
+    let p0 = c3.reference.setpoint_rad(0.0);
+    let p5 = c3.reference.setpoint_rad(5.0);
+    assert!((p0[0] - 20f64.to_radians()).abs() < 1e-15);
+    assert!((p5[0] + 20f64.to_radians()).abs() < 1e-15);
+    assert!((p5[2] - 30f64.to_radians()).abs() < 1e-15);
+}
+
+fn error_of(text: &str) -> String {
+    match Scenario::from_toml_str(text) {
+        Ok(_) => panic!("accepted a bad scenario:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_scenarios_name_the_field_and_the_reason() {
+    let cases = [
+        ("[vehicle]\nmass_kg = 1.5\nwingspan_m = 2.0\n", "wingspan_m"),
+        ("[controller]\nkind = \"lqr\"\nq = 3\n", "q"),
+        (
+            "[vehicle]\ninertia_kg_m2 = [0.03, -0.1, 0.07]\n",
+            "vehicle.inertia_kg_m2[1]",
+        ),
+        ("[vehicle]\nmass_kg = nan\n", "vehicle.mass_kg"),
+        ("[simulation]\nduration_s = 0.0\n", "simulation.duration_s"),
+        (
+            "[reference]\nkind = \"hover\"\nattitude_deg = [0.0, 90.0, 0.0]\n",
+            "reference.attitude_deg[1]",
+        ),
+        (
+            "[reference]\nkind = \"square\"\namplitude_deg = [20.0, 85.0, 30.0]\n",
+            "reference.amplitude_deg[1]",
+        ),
+        (
+            "[controller]\nr_diag = [1000.0, 0.0, 1000.0]\n",
+            "controller.r_diag[1]",
+        ),
+        ("[controller]\nkind = \"mpc\"\n", "kind"),
+        (
+            "[simulation]\nduration_s = 1.0\nplant_steps_per_control = 0\n",
+            "plant_steps_per_control",
+        ),
+        (
+            "[actuators]\nmodel = \"rotors\"\nspeed_max_rad_s = 2000.0\n",
+            "actuators.speed_max_rad_s",
+        ),
+        (
+            "[uncertainty]\ninput_gain_scale = [1.9, -1.0, 1.9]\n",
+            "uncertainty.input_gain_scale[1]",
+        ),
+        (
+            "[sensors]\ngyro_noise_std_rad_s = [0.0, -0.1, 0.0]\n",
+            "sensors.gyro_noise_std_rad_s[1]",
+        ),
+        (
+            "[[disturbance.sine]]\namplitude = [1.0, 1.0]\nfrequency_rad_s = [1.0, 1.0, 1.0]\n",
+            "amplitude",
+        ),
+        ("name = \"x\"\n[simulation\n", "scenario"),
+    ];
+    for (text, field) in cases {
+        let e = error_of(text);
+        assert!(
+            e.contains(field),
+            "error for\n{text}\ndoes not name `{field}`: {e}"
+        );
+    }
+}
+
+#[test]
+fn a_run_that_leaves_the_valid_region_stops_with_when_and_why() {
+    // A 2 N·m pitch torque against the literal paper design (poles near 1e-3
+    // rad/s) tips the vehicle over within seconds.
+    let s = Scenario::from_toml_str(
+        r#"
+        [disturbance]
+        entry = "torque"
+        [[disturbance.constant]]
+        value = [0.0, 2.0, 0.0]
+        [controller]
+        kind = "lqr"
+        [simulation]
+        duration_s = 10.0
+        "#,
+    )
+    .unwrap();
+    let mut sim = Simulation::new(&s, &[]).unwrap();
+    match sim.run(false, |_| {}) {
+        Err(SimError::Diverged { t_s, reason }) => {
+            assert!(t_s > 0.0 && t_s < 10.0);
+            assert!(reason.contains("pitch"), "{reason}");
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+}
