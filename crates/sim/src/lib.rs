@@ -51,6 +51,7 @@ pub mod rotors;
 pub mod run;
 pub mod scenario;
 pub mod sensors;
+pub mod tuning;
 pub mod vehicle;
 
 pub use controllers::ControllerDesign;
