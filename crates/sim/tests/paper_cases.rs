@@ -69,10 +69,10 @@ fn case3_hover_observer_estimates_g_filtered_total_disturbance() {
     let out = run(&s);
     let h = 1.0 / s.controller.rate_hz;
     let g = s.controller.observer_bandwidth_rad_s;
-    for axis in 0..3 {
+    for (axis, &g_axis) in g.iter().enumerate() {
         let delta: Vec<f64> = out.samples.iter().map(|x| x.delta[axis]).collect();
         let dhat: Vec<f64> = out.samples.iter().map(|x| x.delta_hat[axis]).collect();
-        let filtered = filter_g(&delta, g[axis], h);
+        let filtered = filter_g(&delta, g_axis, h);
         let rms = |v: &mut dyn Iterator<Item = f64>| {
             let (mut s, mut n) = (0.0, 0.0);
             for x in v {
