@@ -7,8 +7,16 @@
 //! messages, never as a backtrace.
 #![forbid(unsafe_code)]
 
+mod atomic;
 mod commands;
 mod exit;
+mod figures;
+mod output;
+mod presets;
+mod progress;
+mod report;
+mod run_figures;
+mod scenario_source;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,6 +33,12 @@ struct Cli {
 enum Command {
     /// Solve the continuous algebraic Riccati equation for any linear model (JSON file).
     Lqr(commands::lqr::LqrArgs),
+    /// Run one scenario; write its time series, metrics and figures to a directory.
+    Simulate(commands::simulate::SimulateArgs),
+    /// List the built-in scenarios, or print one as an editable file.
+    Presets(commands::presets::PresetsArgs),
+    /// Time a scenario's closed loop: controller steps per second, realtime factor.
+    Bench(commands::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +55,9 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Lqr(args) => commands::lqr::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Presets(args) => commands::presets::run(&args),
+        Command::Bench(args) => commands::bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,96 @@
+//! `hexadob presets`: the built-in scenarios, listed and shown.
+
+use hexadob_sim::Scenario;
+use std::path::Path;
+use std::process::{Command, Output};
+
+const PAPER_PRESETS: [&str; 6] = [
+    "paper-case1-hover",
+    "paper-case1-aggressive",
+    "paper-case2-hover",
+    "paper-case2-aggressive",
+    "paper-case3-hover",
+    "paper-case3-aggressive",
+];
+
+fn hexadob(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexadob"))
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("cannot run hexadob")
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).expect("stdout is UTF-8")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The preset's file in the repository.
+fn preset_file(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../presets")
+        .join(format!("{name}.toml"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn list_names_every_paper_preset_with_its_description() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [&["presets"][..], &["presets", "list"][..]] {
+        let out = hexadob(dir.path(), args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let text = stdout(&out);
+        for name in PAPER_PRESETS {
+            let line = text
+                .lines()
+                .find(|l| l.split_whitespace().next() == Some(name))
+                .unwrap_or_else(|| panic!("{name} not listed:\n{text}"));
+            let description = Scenario::from_toml_str(&preset_file(name))
+                .unwrap()
+                .description;
+            assert!(line.ends_with(&description), "{line}");
+        }
+    }
+}
+
+#[test]
+fn show_prints_the_file_and_it_parses_back_as_the_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in PAPER_PRESETS {
+        let out = hexadob(dir.path(), &["presets", "show", name]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let shown = stdout(&out);
+        let file = preset_file(name);
+        assert_eq!(shown, file, "{name}: not the original text");
+        let leading_comments: Vec<&str> = file.lines().take_while(|l| l.starts_with('#')).collect();
+        assert!(!leading_comments.is_empty(), "{name} has no comment lines");
+        assert!(shown.lines().zip(&leading_comments).all(|(a, b)| a == *b));
+        let parsed = Scenario::from_toml_str(&shown).unwrap();
+        assert_eq!(parsed, Scenario::from_toml_str(&file).unwrap());
+        assert_eq!(parsed.name, name);
+    }
+}
+
+#[test]
+fn unknown_preset_is_bad_input_listing_the_known_names() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        &["presets", "show", "paper-case4-hover"][..],
+        &["simulate", "--preset", "paper-case4-hover", "--out", "out"][..],
+        &["bench", "--preset", "paper-case4-hover"][..],
+    ] {
+        let out = hexadob(dir.path(), args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = stderr(&out);
+        assert!(err.contains("paper-case4-hover"), "{err}");
+        for name in PAPER_PRESETS {
+            assert!(err.contains(name), "{err}");
+        }
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    assert!(!dir.path().join("out").exists());
+}
