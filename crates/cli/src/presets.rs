@@ -39,6 +39,10 @@ pub const PRESETS: &[Preset] = presets![
     "paper-case2-aggressive",
     "paper-case3-hover",
     "paper-case3-aggressive",
+    "tuned-case2-hover",
+    "tuned-case2-aggressive",
+    "tuned-case3-hover",
+    "tuned-case3-aggressive",
 ];
 
 impl Preset {
