@@ -7,6 +7,7 @@ pub mod error;
 mod linalg;
 pub mod lyapunov;
 pub mod riccati;
+pub mod robustness;
 mod sign;
 mod validate;
 
