@@ -33,6 +33,8 @@ struct Cli {
 enum Command {
     /// Solve the continuous algebraic Riccati equation for any linear model (JSON file).
     Lqr(commands::lqr::LqrArgs),
+    /// Design a scenario's LQR gain (eqs. 20-24) and report delta_G of Theorem 9.
+    Design(commands::design::DesignArgs),
     /// Run one scenario; write its time series, metrics and figures to a directory.
     Simulate(commands::simulate::SimulateArgs),
     /// List the built-in scenarios, or print one as an editable file.
@@ -55,6 +57,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Lqr(args) => commands::lqr::run(&args),
+        Command::Design(args) => commands::design::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Presets(args) => commands::presets::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
