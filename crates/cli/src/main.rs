@@ -15,6 +15,8 @@ mod output;
 mod presets;
 mod progress;
 mod report;
+#[path = "report/reproduce.rs"]
+mod reproduce_report;
 mod run_figures;
 mod scenario_source;
 
@@ -41,6 +43,8 @@ enum Command {
     Presets(commands::presets::PresetsArgs),
     /// Time a scenario's closed loop: controller steps per second, realtime factor.
     Bench(commands::bench::BenchArgs),
+    /// Reproduce the paper's section 5: all runs, figures, and a report with a verdict on each claim.
+    Reproduce(commands::reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +65,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Presets(args) => commands::presets::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
+        Command::Reproduce(args) => commands::reproduce::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

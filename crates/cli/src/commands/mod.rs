@@ -4,4 +4,5 @@ pub mod bench;
 pub mod design;
 pub mod lqr;
 pub mod presets;
+pub mod reproduce;
 pub mod simulate;

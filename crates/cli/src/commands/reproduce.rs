@@ -1,0 +1,511 @@
+//! `hexadob reproduce [--out DIR] [--only paper|tuned] [--duration-s S]`:
+//! the paper's section 5 as a report a reader can check.
+//!
+//! Runs the six paper presets (Cases 1–3 × hover, aggressive), the
+//! torque-unit reading of eq. 13 (`paper-case3-hover` with
+//! `entry = "torque"`) and the four tuned presets (`tuned-case{2,3}-*`) in
+//! parallel (rayon; each run is independent and deterministic, results are
+//! collected in list order, so nothing but wall times depends on the number
+//! of threads), and writes into DIR (default `out/reproduce`, built in a
+//! temporary directory and renamed into place):
+//!
+//! - `<run>/`: what `hexadob simulate` writes (`timeseries.csv`,
+//!   `metrics.json`, `scenario.toml`, figures); for a run that diverged,
+//!   `scenario.toml` and `outcome.json`;
+//! - `figures/figNN.{svg,png}`: Figs. 5–18 in the paper's layout
+//!   (`tuned-figNN` for the tuned design);
+//! - `report.md`, `report.html` (self-contained) and `claims.json`.
+//!
+//! A divergence is a result (reported, with its time and reason), not a
+//! failure of the command.
+
+use crate::atomic::{write_atomic, write_dir_atomic};
+use crate::exit::bad_input;
+use crate::figures::{render_png, render_svg};
+use crate::output::write_run_files;
+use crate::presets;
+use crate::progress;
+use crate::report::print;
+use crate::reproduce_report::claims::{
+    self, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict, VsW, TORQUE_RUN,
+};
+use crate::reproduce_report::content::{self, RenderedFigure, ReportInput, RunRecord};
+use crate::reproduce_report::paper_figures::PaperFigure;
+use crate::reproduce_report::{html, markdown};
+use crate::scenario_source::sim_error;
+use anyhow::{anyhow, Context as _};
+use clap::{Args, ValueEnum};
+use hexadob_design::lqr::attitude_model;
+use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
+use hexadob_sim::scenario::ControllerKind;
+use hexadob_sim::{ControllerDesign, Entry, Sample, Scenario, SimError, Simulation};
+use indicatif::ProgressBar;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Which half of the report to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Only {
+    /// The paper's literal design: Cases 1–3 and the torque-unit reading.
+    Paper,
+    /// The tuned design: `tuned-case{2,3}-{hover,aggressive}`.
+    Tuned,
+}
+
+/// Arguments of `hexadob reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output directory: written completely or not at all. An existing one
+    /// is replaced only if it is empty or holds an earlier report (report.md).
+    #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
+    pub out: PathBuf,
+    /// Run one half only: the paper's literal design or the tuned design.
+    #[arg(long, value_enum, value_name = "HALF")]
+    pub only: Option<Only>,
+    /// For quick looks and tests: run every scenario for SECONDS instead of
+    /// its own duration (the ultimate-bound window scales with it). The
+    /// report then does not reproduce the paper's numbers.
+    #[arg(long, value_name = "SECONDS")]
+    pub duration_s: Option<f64>,
+}
+
+/// One run to make.
+#[derive(Debug, Clone)]
+struct Job {
+    half: Half,
+    name: String,
+    scenario: Scenario,
+}
+
+/// A finished run: what the report needs, and its samples for the figures.
+struct Done {
+    record: RunRecord,
+    samples: Vec<Sample>,
+}
+
+/// One progress bar over every task, each reporting its own fraction done.
+struct Progress {
+    bar: ProgressBar,
+    parts: Vec<AtomicU64>,
+}
+
+impl Progress {
+    fn new(tasks: usize) -> Self {
+        Progress {
+            bar: progress::fraction_bar(format!("reproducing section 5 ({tasks} tasks)")),
+            parts: (0..tasks).map(|_| AtomicU64::new(0f64.to_bits())).collect(),
+        }
+    }
+
+    fn set(&self, task: usize, fraction: f64) {
+        if let Some(p) = self.parts.get(task) {
+            p.store(fraction.to_bits(), Ordering::Relaxed);
+        }
+        let sum: f64 = self
+            .parts
+            .iter()
+            .map(|p| f64::from_bits(p.load(Ordering::Relaxed)))
+            .sum();
+        progress::set_fraction(&self.bar, sum / self.parts.len().max(1) as f64);
+    }
+}
+
+/// Runs `hexadob reproduce`.
+pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    if let Some(d) = args.duration_s {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(bad_input(format!(
+                "--duration-s {d}: must be a positive number of seconds"
+            )));
+        }
+    }
+    check_out_dir(&args.out)?;
+    let halves: Vec<Half> = match args.only {
+        None => vec![Half::Paper, Half::Tuned],
+        Some(Only::Paper) => vec![Half::Paper],
+        Some(Only::Tuned) => vec![Half::Tuned],
+    };
+    let jobs = jobs(&halves, args.duration_s)?;
+    let progress = Progress::new(jobs.len() + 1);
+    let threads = rayon::current_num_threads();
+
+    let mut summary = String::new();
+    write_dir_atomic(&args.out, |tmp| {
+        let runs_started = Instant::now();
+        let done: Vec<Done> = jobs
+            .par_iter()
+            .enumerate()
+            .map(|(i, job)| run_job(job, tmp, &progress, i))
+            .collect::<anyhow::Result<_>>()?;
+        let runs_wall_s = runs_started.elapsed().as_secs_f64();
+
+        let figures = paper_figures(&halves, &done, tmp, &progress, jobs.len())?;
+        let records: Vec<RunRecord> = done.iter().map(|d| d.record.clone()).collect();
+        let facts: Vec<RunFacts> = records.iter().map(|r| r.facts.clone()).collect();
+        let claims_by_half: Vec<(Half, Vec<Claim>)> = halves
+            .iter()
+            .map(|&h| (h, claims::evaluate(h, &facts)))
+            .collect();
+        let input = ReportInput {
+            runs: &records,
+            halves: &halves,
+            figures: &figures,
+            claims: &claims_by_half,
+            duration_override_s: args.duration_s,
+            threads,
+            runs_wall_s,
+        };
+        let doc = content::build(&input);
+        let write = |name: &str, bytes: &[u8]| {
+            std::fs::write(tmp.join(name), bytes).with_context(|| format!("cannot write {name}"))
+        };
+        write("report.md", markdown::render(&doc).as_bytes())?;
+        write(
+            "report.html",
+            html::render(&doc, "hexadob reproduce: section 5").as_bytes(),
+        )?;
+        let mut json = serde_json::to_string_pretty(&content::claims_json(&claims_by_half))
+            .context("cannot encode claims.json")?;
+        json.push('\n');
+        write("claims.json", json.as_bytes())?;
+        progress.set(jobs.len(), 1.0);
+        summary = terminal_summary(&records, &claims_by_half, figures.len());
+        Ok(())
+    })
+    .with_context(|| format!("cannot write the report to {}", args.out.display()))?;
+    progress.bar.finish_and_clear();
+
+    print(&format!(
+        "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n\
+         total wall time {} s ({threads} threads)\n",
+        num(started.elapsed().as_secs_f64()),
+        dir = args.out.display(),
+    ))
+}
+
+/// The runs of `halves`, in report order: the paper presets and the
+/// torque-entry run, then the tuned presets.
+fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
+    let mut jobs = Vec::new();
+    for &half in halves {
+        let cases: &[u8] = match half {
+            Half::Paper => &[1, 2, 3],
+            Half::Tuned => &[2, 3],
+        };
+        for &case in cases {
+            for mission in Mission::BOTH {
+                let name = preset_name(half, case, mission);
+                let preset = presets::find(&name).map_err(|_| {
+                    anyhow!("the built-in preset {name} is missing from this build")
+                })?;
+                jobs.push(Job {
+                    half,
+                    name,
+                    scenario: preset.scenario()?,
+                });
+            }
+        }
+        if half == Half::Paper {
+            let base = preset_name(Half::Paper, 3, Mission::Hover);
+            let mut scenario = presets::find(&base)
+                .map_err(|_| anyhow!("the built-in preset {base} is missing from this build"))?
+                .scenario()?;
+            scenario.name = TORQUE_RUN.to_owned();
+            scenario.description = format!(
+                "{base} with disturbance.entry = \"torque\": eq. 13 read literally, w of eq. 48 a body torque in N·m"
+            );
+            scenario.disturbance.entry = Entry::Torque;
+            jobs.push(Job {
+                half,
+                name: TORQUE_RUN.to_owned(),
+                scenario,
+            });
+        }
+    }
+    if let Some(d) = duration_s {
+        for job in &mut jobs {
+            let sim = &mut job.scenario.simulation;
+            let old = sim.duration_s;
+            sim.settle_time_s = sim.settle_time_s.map(|t| t * d / old);
+            sim.duration_s = d;
+        }
+    }
+    Ok(jobs)
+}
+
+/// The factor that puts w in the units of u (see [`VsW`]): 1 at the input,
+/// 1/(J·V) of the true vehicle for a torque.
+fn w_scale(scenario: &Scenario, v_true: &Vector3<f64>) -> [f64; 3] {
+    match scenario.disturbance.entry {
+        Entry::Input => [1.0; 3],
+        Entry::Torque => {
+            let j = scenario
+                .vehicle
+                .scaled(&scenario.uncertainty.vehicle)
+                .inertia_diag_kg_m2();
+            std::array::from_fn(|i| 1.0 / (j[i] * v_true[i]))
+        }
+    }
+}
+
+/// δ_G of Theorem 9 (eq. 35) for the design's closed loop A_H = A − B·K
+/// (eqs. 16, 25) and observer bandwidths, or why it could not be computed.
+fn delta_g_of(design: &ControllerDesign) -> Result<DeltaG, String> {
+    let (a, b) = attitude_model(&design.v_nominal).map_err(|e| e.to_string())?;
+    let a_h = a - b * design.k;
+    delta_g(
+        &a_h,
+        &b,
+        &design.observer_bandwidth_rad_s,
+        &L1Settings::default(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Runs one job and writes its folder into `dir`.
+fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<Done> {
+    let origin = format!("run {}", job.name);
+    let mut sim = Simulation::new(&job.scenario, &[]).map_err(|e| sim_error(e, &origin))?;
+    let design = sim.design().clone();
+    let v_true = sim.v_true();
+    let delta_g =
+        (job.scenario.controller.kind == ControllerKind::LqrDob).then(|| delta_g_of(&design));
+    let result = sim.run(true, |f| progress.set(task, 0.3 * f));
+    let run_dir = dir.join(&job.name);
+    std::fs::create_dir(&run_dir)
+        .with_context(|| format!("cannot create {}", run_dir.display()))?;
+    let (outcome, samples) = match result {
+        Ok(output) => {
+            write_run_files(&run_dir, &job.scenario, &output, &job.name)?;
+            let d = &job.scenario.disturbance;
+            let has_w = !(d.sine.is_empty()
+                && d.constant.is_empty()
+                && d.step.is_empty()
+                && d.gust.is_empty()
+                && d.series.is_empty());
+            let vs_w = has_w
+                .then(|| VsW::of(&output.samples, w_scale(&job.scenario, &v_true)))
+                .flatten();
+            (
+                Outcome::Completed {
+                    metrics: output.metrics,
+                    vs_w,
+                },
+                output.samples,
+            )
+        }
+        Err(SimError::Diverged { t_s, reason }) => {
+            let toml = job
+                .scenario
+                .to_toml_string()
+                .context("cannot encode the scenario")?;
+            std::fs::write(run_dir.join("scenario.toml"), toml)
+                .with_context(|| format!("cannot write {}/scenario.toml", job.name))?;
+            let mut text = serde_json::to_string_pretty(&serde_json::json!({
+                "run": job.name,
+                "diverged": true,
+                "t_s": t_s,
+                "reason": reason,
+            }))?;
+            text.push('\n');
+            std::fs::write(run_dir.join("outcome.json"), text)
+                .with_context(|| format!("cannot write {}/outcome.json", job.name))?;
+            (Outcome::Diverged { t_s, reason }, Vec::new())
+        }
+        Err(e) => return Err(sim_error(e, &origin)),
+    };
+    progress.set(task, 1.0);
+    Ok(Done {
+        record: RunRecord {
+            half: job.half,
+            facts: RunFacts {
+                name: job.name.clone(),
+                scenario: job.scenario.clone(),
+                outcome,
+            },
+            design,
+            v_true,
+            delta_g,
+        },
+        samples,
+    })
+}
+
+/// Draws and writes `figures/*.{svg,png}` for every paper figure whose run
+/// completed; returns them in the paper's order.
+fn paper_figures(
+    halves: &[Half],
+    done: &[Done],
+    dir: &Path,
+    progress: &Progress,
+    task: usize,
+) -> anyhow::Result<Vec<RenderedFigure>> {
+    let fig_dir = dir.join("figures");
+    std::fs::create_dir(&fig_dir).context("cannot create figures/")?;
+    let wanted: Vec<(Half, PaperFigure)> = halves
+        .iter()
+        .flat_map(|&h| PaperFigure::of(h).into_iter().map(move |f| (h, f)))
+        .collect();
+    let count = AtomicUsize::new(0);
+    let total = wanted.len().max(1) as f64;
+    let rendered: Vec<Option<RenderedFigure>> = wanted
+        .par_iter()
+        .map(|(half, figure)| {
+            let name = figure.run(*half);
+            let Some(run) = done.iter().find(|d| d.record.facts.name == name) else {
+                return Ok(None);
+            };
+            if run.samples.is_empty() {
+                return Ok(None);
+            }
+            let drawn = figure.build(
+                *half,
+                &run.samples,
+                run.record.facts.scenario.disturbance.entry,
+            );
+            let svg = render_svg(&drawn)?;
+            let png = render_png(&drawn)?;
+            let stem = figure.stem(*half);
+            for (ext, bytes) in [("svg", svg.as_bytes()), ("png", png.as_slice())] {
+                let path = fig_dir.join(format!("{stem}.{ext}"));
+                write_atomic(&path, bytes)
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+            }
+            let n = count.fetch_add(1, Ordering::Relaxed) + 1;
+            progress.set(task, 0.9 * n as f64 / total);
+            Ok(Some(RenderedFigure {
+                half: *half,
+                figure: figure.clone(),
+                svg,
+            }))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    Ok(rendered.into_iter().flatten().collect())
+}
+
+/// The verdicts for the terminal.
+fn terminal_summary(
+    records: &[RunRecord],
+    claims_by_half: &[(Half, Vec<Claim>)],
+    figures: usize,
+) -> String {
+    let mut out = String::new();
+    let diverged: Vec<String> = records
+        .iter()
+        .filter_map(|r| match &r.facts.outcome {
+            Outcome::Diverged { t_s, reason } => Some(format!(
+                "  {} diverged at t = {} s: {reason}\n",
+                r.facts.name,
+                num(*t_s)
+            )),
+            Outcome::Completed { .. } => None,
+        })
+        .collect();
+    out.push_str(&format!(
+        "reproduce: {} runs, {figures} paper figures\n",
+        records.len()
+    ));
+    for d in diverged {
+        out.push_str(&d);
+    }
+    for (half, list) in claims_by_half {
+        let holds = list.iter().filter(|c| c.verdict == Verdict::Holds).count();
+        out.push_str(&format!(
+            "claims, {} design: {holds} of {} hold\n",
+            half.id(),
+            list.len()
+        ));
+        for c in list {
+            out.push_str(&format!("  {:<14} {}\n", c.verdict.words(), c.id));
+        }
+    }
+    out
+}
+
+/// Refuses, before running anything, an output path that cannot or should
+/// not be replaced.
+fn check_out_dir(out: &Path) -> anyhow::Result<()> {
+    if out.file_name().is_none() {
+        return Err(bad_input(format!(
+            "--out {}: must name a directory to create or replace",
+            out.display()
+        )));
+    }
+    let meta = match std::fs::symlink_metadata(out) {
+        Ok(meta) => meta,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(bad_input(format!("--out {}: {e}", out.display()))),
+    };
+    if !meta.is_dir() {
+        return Err(bad_input(format!(
+            "--out {}: exists and is not a directory; not replacing it",
+            out.display()
+        )));
+    }
+    let empty = std::fs::read_dir(out)
+        .map_err(|e| bad_input(format!("--out {}: {e}", out.display())))?
+        .next()
+        .is_none();
+    if !empty && !out.join("report.md").is_file() {
+        return Err(bad_input(format!(
+            "--out {}: exists and does not look like reproduce output (no report.md); \
+             not replacing it",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_jobs_are_the_six_presets_and_the_torque_run() {
+        let jobs = jobs(&[Half::Paper], Some(2.0)).unwrap();
+        let names: Vec<&str> = jobs.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "paper-case1-hover",
+                "paper-case1-aggressive",
+                "paper-case2-hover",
+                "paper-case2-aggressive",
+                "paper-case3-hover",
+                "paper-case3-aggressive",
+                TORQUE_RUN
+            ]
+        );
+        assert!(jobs.iter().all(|j| j.scenario.simulation.duration_s == 2.0));
+        assert_eq!(jobs[6].scenario.disturbance.entry, Entry::Torque);
+        assert_eq!(jobs[4].scenario.disturbance.entry, Entry::Input);
+    }
+
+    #[test]
+    fn torque_scale_is_one_over_j_v() {
+        let mut s = Scenario::default();
+        let v = Vector3::new(2.0, 4.0, 8.0);
+        assert_eq!(w_scale(&s, &v), [1.0; 3]);
+        s.disturbance.entry = Entry::Torque;
+        let j = s.vehicle.inertia_kg_m2;
+        let k = w_scale(&s, &v);
+        for i in 0..3 {
+            assert!((k[i] * j[i] * v[i] - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn out_dir_that_is_not_a_report_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("precious.txt"), b"x").unwrap();
+        let err = check_out_dir(dir.path()).unwrap_err();
+        assert_eq!(crate::exit::code_for(&err), crate::exit::EXIT_BAD_INPUT);
+        std::fs::write(dir.path().join("report.md"), b"x").unwrap();
+        assert!(check_out_dir(dir.path()).is_ok());
+        assert!(check_out_dir(&dir.path().join("new")).is_ok());
+    }
+}
