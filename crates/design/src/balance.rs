@@ -46,7 +46,9 @@ pub fn input_scaling(r: &DMatrix<f64>) -> DVector<f64> {
 /// ‖H̃‖²_F(f) = 2α f² + Q_ii² f⁴ + 2γ f⁻² + G_ii² f⁻⁴ + const,
 ///
 /// with α = Σ_{j≠i} (A_ji² + Q_ji²), γ = Σ_{j≠i} (A_ij² + G_ij²): a convex function of
-/// log f, minimised here over powers of two. A step is taken only if it reduces the norm by
+/// log f, minimised here over powers of two. For a state coupled on one side only (α = Q_ii
+/// = 0, or γ = G_ii = 0) the invariant A_ii² stands in for the missing side, so that it is
+/// not scaled without bound; if A_ii = 0 too, the state is left unscaled. A step is taken only if it reduces the norm by
 /// at least 5 %; sweeps stop when none does (or after `max_sweeps`).
 pub fn symplectic_balance(
     a: &DMatrix<f64>,
@@ -72,6 +74,15 @@ pub fn symplectic_balance(
             }
             let qd = q[(i, i)].powi(2);
             let gd = g[(i, i)].powi(2);
+            // A state coupled on one side only (e.g. Q = 0) would be scaled without bound;
+            // the invariant diagonal A_ii stands in for the missing side.
+            let ad = a[(i, i)].powi(2);
+            if alpha == 0.0 && qd == 0.0 {
+                alpha = ad;
+            }
+            if gamma == 0.0 && gd == 0.0 {
+                gamma = ad;
+            }
             if (alpha == 0.0 && qd == 0.0) || (gamma == 0.0 && gd == 0.0) {
                 continue;
             }

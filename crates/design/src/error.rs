@@ -129,12 +129,13 @@ pub enum DesignError {
     },
     /// The Hamiltonian matrix has eigenvalues on (or numerically on) the imaginary axis.
     #[error(
-        "the Hamiltonian matrix has the eigenvalue {eigenvalue} on the imaginary axis (|Re λ| = {distance:e} relative to the matrix norm, tolerance {tolerance:e}): a mode on the imaginary axis is (nearly) uncontrollable or unobservable, so no stabilising solution can be computed reliably"
+        "the Hamiltonian matrix has the eigenvalue {eigenvalue} on the imaginary axis (relative distance |Re λ| = {distance:e}, tolerance {tolerance:e}): a mode on the imaginary axis is (nearly) uncontrollable or unobservable, so no stabilising solution can be computed reliably"
     )]
     ImaginaryAxisEigenvalue {
         /// The offending eigenvalue (of the Hamiltonian, or of the closed loop).
         eigenvalue: Complex<f64>,
-        /// |Re λ| relative to the norm of the (balanced) Hamiltonian.
+        /// |Re λ| relative to |λ| (a closed-loop pole and its mirror image) or to the norm of
+        /// the balanced Hamiltonian (when the sign iteration failed).
         distance: f64,
         /// The tolerance it was compared with.
         tolerance: f64,

@@ -3,11 +3,13 @@
 #![deny(missing_docs)]
 
 pub mod balance;
+mod compensated;
 pub mod error;
 mod linalg;
 pub mod lyapunov;
 pub mod riccati;
 pub mod robustness;
+mod schur;
 mod sign;
 mod validate;
 

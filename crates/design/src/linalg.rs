@@ -1,14 +1,19 @@
 //! Small wrappers around nalgebra's decompositions that never panic or loop forever.
 //!
 //! nalgebra's Francis double-shift QR has no exceptional shifts, so it can stall on some
-//! highly structured matrices (cyclic permutations, for instance). [`real_schur`] bounds the
-//! iteration count and, on failure, retries on an orthogonally similar matrix (a fixed
-//! Householder reflection), which has the same eigenvalues but not the same stall.
+//! structured matrices (many equal eigenvalues, cyclic permutations). [`real_schur`] bounds
+//! its iteration count and, on failure, falls back to [`crate::schur::francis_schur`]
+//! (LAPACK's DLAHQR algorithm, with exceptional shifts).
 
-use nalgebra::{Complex, DMatrix, DVector, Schur};
+use nalgebra::{Complex, DMatrix, Schur};
 
 use crate::balance;
 use crate::error::DesignError;
+use crate::schur;
+
+/// Iteration bound passed to nalgebra's symmetric eigen and SVD solvers (0 would mean no
+/// bound).
+pub(crate) const MAX_ITERATIONS: usize = 10_000;
 
 /// Real Schur form A = U·T·Uᵀ (T upper quasi-triangular, 2×2 blocks only for complex pairs;
 /// a zero subdiagonal entry separates blocks). Returns (U, T).
@@ -21,19 +26,8 @@ pub(crate) fn real_schur(
     if let Some(s) = Schur::try_new(a.clone(), f64::EPSILON, max_iter) {
         return Ok(s.unpack());
     }
-    for attempt in 1..=3usize {
-        // Householder reflection P = I − 2vvᵀ with a fixed, non-symmetric-looking v.
-        let mut v = DVector::from_fn(n, |i, _| {
-            1.0 + ((i + 1) * (attempt * 7 + 3)) as f64 % 5.0 / 3.0
-        });
-        let nv = v.norm();
-        v /= nv;
-        let p = DMatrix::identity(n, n) - (&v * v.transpose()) * 2.0;
-        let b = &p * a * &p;
-        if let Some(s) = Schur::try_new(b, f64::EPSILON, max_iter) {
-            let (u, t) = s.unpack();
-            return Ok((p * u, t));
-        }
+    if let Some(ut) = schur::francis_schur(a) {
+        return Ok(ut);
     }
     Err(DesignError::NoConvergence {
         stage: what,

@@ -30,6 +30,7 @@
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
 use crate::balance;
+use crate::compensated;
 use crate::error::DesignError;
 use crate::linalg;
 use crate::lyapunov;
@@ -60,7 +61,8 @@ pub struct CareSettings {
     /// Rank tolerance of the PBH tests: σ_min of the scaled PBH matrix relative to ‖Ã‖_F.
     /// Default 1e-10.
     pub rank_tolerance: f64,
-    /// Closed-loop poles with |Re λ| ≤ this × ‖H̃‖_F count as on the imaginary axis.
+    /// Closed-loop poles with a damping ratio −Re λ/|λ| at or below this count as on the
+    /// imaginary axis (with their mirror images, eigenvalues of the Hamiltonian).
     /// Default 1e-10.
     pub imaginary_axis_tolerance: f64,
     /// Relative asymmetry tolerated in Q and R. Default 1e-10.
@@ -146,27 +148,31 @@ pub enum RefinementStatus {
 /// What the solver did and how good the answer is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CareDiagnostics {
-    /// ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F) in the original data.
+    /// ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F) in the original data,
+    /// evaluated with compensated dot products (the residual of the returned S itself).
     pub relative_residual: f64,
     /// The same measure for the sign-function solution, before refinement (balanced data).
     pub initial_relative_residual: f64,
-    /// A priori (pessimistic) bound on the rounding error of evaluating that residual in
-    /// double precision,
-    /// n·ε·(2‖|A|ᵀ|S|‖_F + ‖|S||G||S|‖_F + ‖Q‖_F) / max(…): a residual at this level is as
-    /// good as the data allow (it exceeds ε when AᵀS and SA nearly cancel).
+    /// First-order estimate of the relative residual left by merely rounding the entries of
+    /// S to double precision: ε·(2‖|A|ᵀ|S|‖_F + 2‖|S|·|F|·|SF|ᵀ‖_F + ‖Q‖_F) / max(…), G = FFᵀ.
+    /// A residual near this level is as good as double precision allows; it exceeds ε when
+    /// AᵀS and SA nearly cancel.
     pub residual_floor: f64,
     /// Total iterations: sign-function steps plus Newton–Kleinman steps.
     pub iterations: usize,
     /// Matrix sign function steps.
     pub sign_iterations: usize,
+    /// Which formula turned sign(H) into the initial solution (the best of three).
+    pub initial_solution: &'static str,
     /// Newton–Kleinman steps.
     pub newton_iterations: usize,
     /// How the refinement ended.
     pub refinement: RefinementStatus,
     /// Smallest and largest state scaling factor d_i (x = D·x̃).
     pub state_scaling: (f64, f64),
-    /// min over the closed-loop poles of −Re λ / ‖H̃‖_F: the distance of the Hamiltonian's
-    /// spectrum from the imaginary axis, relative.
+    /// min over the closed-loop poles of −Re λ / |λ|: the smallest damping ratio, i.e. how far
+    /// the Hamiltonian's spectrum (the poles and their mirror images) stays from the
+    /// imaginary axis, relative.
     pub stability_margin: f64,
     /// Smallest relative PBH singular value seen in the stabilisability test (∞ if no
     /// eigenvalue of A needed testing, NaN if the test was skipped).
@@ -234,44 +240,22 @@ fn check_problem(
     })
 }
 
-/// Residual ℛ(S) = AᵀS + SA − SGS + Q and its relative size.
-fn residual(
+/// Rounding-error level of the relative residual of an S stored in double precision (see
+/// [`CareDiagnostics::residual_floor`]): ε·(2‖|A|ᵀ|S|‖ + 2‖|S|·|F|·|W|ᵀ‖ + ‖Q‖) / scale, the
+/// first-order effect of rounding each entry of S, with W = S·F.
+fn residual_floor(
     a: &DMatrix<f64>,
-    g: &DMatrix<f64>,
+    f: &DMatrix<f64>,
     q: &DMatrix<f64>,
     s: &DMatrix<f64>,
-) -> (DMatrix<f64>, f64) {
-    let as_ = a.transpose() * s;
-    let lin = &as_ + as_.transpose();
-    let gs = g * s;
-    let quad = s * &gs;
-    let quad = (&quad + quad.transpose()) * 0.5;
-    let res = &lin - &quad + q;
-    let den = q.norm().max(lin.norm()).max(quad.norm());
-    let rel = if den > 0.0 {
-        res.norm() / den
-    } else if res.norm() == 0.0 {
-        0.0
-    } else {
-        f64::INFINITY
-    };
-    (res, rel)
-}
-
-/// Rounding-error bound for evaluating the relative residual (see
-/// [`CareDiagnostics::residual_floor`]).
-fn residual_floor(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, s: &DMatrix<f64>) -> f64 {
-    let n = a.nrows() as f64;
-    let (aa, ga, sa) = (a.abs(), g.abs(), s.abs());
-    let lin = aa.transpose() * &sa;
-    let quad = &sa * ga * &sa;
-    let as_ = a.transpose() * s;
-    let den = q
-        .norm()
-        .max((&as_ + as_.transpose()).norm())
-        .max((s * g * s).norm());
-    if den > 0.0 {
-        n * f64::EPSILON * (2.0 * lin.norm() + quad.norm() + q.norm()) / den
+    w: &DMatrix<f64>,
+    scale: f64,
+) -> f64 {
+    if scale > 0.0 {
+        let sa = s.abs();
+        let lin = a.abs().transpose() * &sa;
+        let quad = sa * f.abs() * w.abs().transpose();
+        f64::EPSILON * (2.0 * lin.norm() + 2.0 * quad.norm() + q.norm()) / scale
     } else {
         0.0
     }
@@ -281,7 +265,8 @@ fn residual_floor(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, s: &DMat
 /// ‖AᵀS + SA − SGS + Q‖_F / max(‖Q‖_F, ‖AᵀS + SA‖_F, ‖SGS‖_F).
 ///
 /// The data are checked as in [`solve_care`] (default tolerances); `s` must be n×n and
-/// finite.
+/// finite. The residual is evaluated with compensated dot products (as if in twice the
+/// working precision), so it is the residual of `s` itself, not of its evaluation.
 pub fn relative_residual(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -293,8 +278,8 @@ pub fn relative_residual(
     let n = p.a.nrows();
     validate::shape("S", s, n, n, "one row and column per state of A")?;
     validate::finite("S", s)?;
-    let g = gain_matrix(&p.b, &p.r)?;
-    Ok(residual(&p.a, &g, &p.q, s).1)
+    let f = gain_factor(&p.b, &p.r)?;
+    Ok(compensated::riccati_residual(&p.a, &f, &p.q, s).relative)
 }
 
 /// G = B·R⁻¹·Bᵀ = F·Fᵀ with F = B·L⁻ᵀ (R = LLᵀ), symmetric PSD by construction.
@@ -312,10 +297,11 @@ fn gain_factor(b: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>, Desig
 
 /// The error for an R whose Cholesky factorisation failed.
 fn not_positive_definite(r: &DMatrix<f64>) -> DesignError {
-    let (lo, hi) = match SymmetricEigen::try_new(r.clone(), f64::EPSILON, 0) {
-        Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
-        None => (f64::NAN, f64::NAN),
-    };
+    let (lo, hi) =
+        match SymmetricEigen::try_new(r.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
+            Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
+            None => (f64::NAN, f64::NAN),
+        };
     DesignError::NotPositiveDefinite {
         name: "R",
         min_eigenvalue: lo,
@@ -323,14 +309,9 @@ fn not_positive_definite(r: &DMatrix<f64>) -> DesignError {
     }
 }
 
-fn gain_matrix(b: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignError> {
-    let f = gain_factor(b, r)?;
-    Ok(&f * f.transpose())
-}
-
 /// Smallest singular value of a complex matrix (NaN if the SVD fails).
 fn sigma_min_complex(m: DMatrix<Complex<f64>>) -> f64 {
-    match nalgebra::SVD::try_new(m, false, false, f64::EPSILON, 0) {
+    match nalgebra::SVD::try_new(m, false, false, f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
         Some(s) => s.singular_values.min(),
         None => f64::NAN,
     }
@@ -353,13 +334,12 @@ fn structural_checks(
         f.clone()
     };
     // Q^½ as C = Λ^½·Uᵀ.
-    let eig = SymmetricEigen::try_new(q.clone(), f64::EPSILON, 0).ok_or_else(|| {
-        DesignError::NoConvergence {
+    let eig = SymmetricEigen::try_new(q.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS)
+        .ok_or_else(|| DesignError::NoConvergence {
             stage: "the symmetric eigen-decomposition of Q",
             iterations: 0,
             detail: "nalgebra's symmetric QR did not converge".into(),
-        }
-    })?;
+        })?;
     let mut c = eig.eigenvectors.transpose();
     for i in 0..n {
         let l = eig.eigenvalues[i].max(0.0).sqrt();
@@ -460,15 +440,19 @@ struct Refined {
     note: Option<String>,
 }
 
+/// Newton–Kleinman refinement with exact line search; stops at the target residual, on
+/// stagnation, or at the iteration limit.
 fn refine(
     a: &DMatrix<f64>,
-    g: &DMatrix<f64>,
+    f: &DMatrix<f64>,
     q: &DMatrix<f64>,
     s0: DMatrix<f64>,
     settings: &CareSettings,
 ) -> Result<Refined, DesignError> {
+    let g = f * f.transpose();
     let mut s = s0;
-    let (mut res, mut rel) = residual(a, g, q, &s);
+    let r0 = compensated::riccati_residual(a, f, q, &s);
+    let (mut res, mut rel, mut w) = (r0.matrix, r0.relative, r0.w);
     let initial = rel;
     let mut steps = 0;
     let mut slow = 0;
@@ -480,7 +464,7 @@ fn refine(
         if steps >= settings.max_newton_iterations {
             break RefinementStatus::IterationLimit;
         }
-        let ak = a - g * &s;
+        let ak = a - f * w.transpose();
         let step = match lyapunov::solve_lyapunov(&ak, &(-&res)) {
             Ok(x) => validate::symmetrised(&x),
             Err(DesignError::SingularLyapunov { .. }) => {
@@ -491,18 +475,20 @@ fn refine(
             }
             Err(e) => return Err(e),
         };
-        let v = &step * g * &step;
+        let v = &step * &g * &step;
         let t = line_search(&res, &v);
         let s_new = validate::symmetrised(&(&s + &step * t));
-        let (res_new, rel_new) = residual(a, g, q, &s_new);
+        let r_new = compensated::riccati_residual(a, f, q, &s_new);
+        let rel_new = r_new.relative;
         steps += 1;
         if rel_new.is_nan() || rel_new >= rel {
             break RefinementStatus::Stagnated;
         }
         let ratio = rel_new / rel;
         s = s_new;
-        res = res_new;
+        res = r_new.matrix;
         rel = rel_new;
+        w = r_new.w;
         if ratio > 0.5 {
             slow += 1;
             if slow >= 3 {
@@ -609,33 +595,20 @@ pub fn solve_care(
             Ok(s) => s,
             Err(failure) => return Err(diagnose_sign_failure(&h, h_norm, failure)),
         };
-    let (s0, basis_conditioning) = sign::riccati_from_sign(&sign.sign)?;
+    let (candidates, basis_conditioning) = sign::riccati_candidates(&sign.sign);
     if basis_conditioning < 1e-8 {
         notes.push(format!(
-            "the basis of the Hamiltonian's stable subspace is ill-conditioned (σ_min/σ_max = \
-             {basis_conditioning:e}): expect a large condition number of the CARE"
+            "the Hamiltonian's stable subspace is nearly not a graph over the states \
+             (σ_min(U₁) = {basis_conditioning:e}): expect a large condition number of the CARE"
         ));
     }
-
-    let refined = refine(&a_b, &g_b, &q_b, s0, settings)?;
+    let (s0, initial_method) = pick_candidate(&a_b, &f_b, &q_b, candidates)?;
+    let refined = refine(&a_b, &f_b, &q_b, s0, settings)?;
+    let (poles, margin, worst) = closed_loop(&a_b, &g_b, &refined.s)?;
     if let Some(note) = refined.note {
         notes.push(note);
     }
     let s_b = refined.s;
-
-    // Closed loop in balanced coordinates: Ã − G̃S̃ = D⁻¹(A − BK)D.
-    let acl = &a_b - &g_b * &s_b;
-    let mut poles = linalg::eigenvalues(&acl, "the closed-loop eigenvalues")?;
-    linalg::sort_eigenvalues(&mut poles);
-    let mut margin = f64::INFINITY;
-    let mut worst = Complex::new(f64::NEG_INFINITY, 0.0);
-    for &l in &poles {
-        let dist = -l.re / h_norm.max(f64::MIN_POSITIVE);
-        if dist < margin {
-            margin = dist;
-            worst = l;
-        }
-    }
     if worst.re.is_nan() || worst.re >= 0.0 {
         return Err(DesignError::NoStabilisingSolution {
             reason: format!(
@@ -660,8 +633,9 @@ pub fn solve_care(
     let k_b = chol.solve(&(b_b.transpose() * &s_b));
     let k = balance::scale_rows_cols(&k_b, &t, &dinv);
 
-    let (_, rel) = residual(&p.a, &g, &p.q, &s);
-    let floor = residual_floor(&p.a, &g, &p.q, &s);
+    let final_res = compensated::riccati_residual(&p.a, &f, &p.q, &s);
+    let rel = final_res.relative;
+    let floor = residual_floor(&p.a, &f, &p.q, &s, &final_res.w, final_res.scale);
     if !s.iter().all(|x| x.is_finite()) || !k.iter().all(|x| x.is_finite()) {
         return Err(DesignError::NoStabilisingSolution {
             reason: "the solution overflowed when unscaled".into(),
@@ -697,6 +671,7 @@ pub fn solve_care(
             residual_floor: floor,
             iterations: sign.iterations + refined.steps,
             sign_iterations: sign.iterations,
+            initial_solution: initial_method,
             newton_iterations: refined.steps,
             refinement: refined.status,
             state_scaling: (dmin, dmax),
@@ -706,6 +681,77 @@ pub fn solve_care(
             notes,
         },
     })
+}
+
+/// Closed-loop poles of Ã − G̃S̃ (sorted), the smallest damping ratio −Re λ/|λ| and the pole
+/// that attains it.
+type ClosedLoop = (Vec<Complex<f64>>, f64, Complex<f64>);
+
+fn closed_loop(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+) -> Result<ClosedLoop, DesignError> {
+    let acl = a - g * s;
+    let mut poles = linalg::eigenvalues(&acl, "the closed-loop eigenvalues")?;
+    linalg::sort_eigenvalues(&mut poles);
+    let mut margin = f64::INFINITY;
+    let mut worst = Complex::new(f64::NAN, 0.0);
+    for &l in &poles {
+        let dist = if l.norm() > 0.0 {
+            -l.re / l.norm()
+        } else {
+            0.0
+        };
+        if dist.is_nan() || dist < margin || worst.re.is_nan() {
+            margin = dist;
+            worst = l;
+        }
+    }
+    Ok((poles, margin, worst))
+}
+
+/// The candidate with the smallest residual among those whose closed loop A − GS is Hurwitz
+/// (or the smallest residual, if none is: the final check then reports it).
+fn pick_candidate(
+    a: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    candidates: Vec<sign::Candidate>,
+) -> Result<(DMatrix<f64>, &'static str), DesignError> {
+    let mut scored: Vec<(f64, sign::Candidate, DMatrix<f64>)> = candidates
+        .into_iter()
+        .map(|c| {
+            let r = compensated::riccati_residual(a, f, q, &c.s);
+            let rel = if r.relative.is_nan() {
+                f64::INFINITY
+            } else {
+                r.relative
+            };
+            (rel, c, r.w)
+        })
+        .collect();
+    scored.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap_or(std::cmp::Ordering::Equal));
+    if scored.is_empty() {
+        return Err(DesignError::NoStabilisingSolution {
+            reason: "no solution could be extracted from the sign of the Hamiltonian (its \
+                     stable invariant subspace is not a graph over the states); typically an \
+                     unstable mode that is uncontrollable"
+                .into(),
+        });
+    }
+    for (k, (_, _, w)) in scored.iter().enumerate() {
+        let acl = a - f * w.transpose();
+        let stable = linalg::eigenvalues(&acl, "the closed-loop eigenvalues")
+            .map(|ev| ev.iter().all(|l| l.re < 0.0))
+            .unwrap_or(false);
+        if stable {
+            let c = scored.swap_remove(k).1;
+            return Ok((c.s, c.method));
+        }
+    }
+    let c = scored.swap_remove(0).1;
+    Ok((c.s, c.method))
 }
 
 /// Relative distance below which a Hamiltonian eigenvalue is taken to lie on the imaginary

@@ -15,8 +15,6 @@
 
 use nalgebra::DMatrix;
 
-use crate::error::DesignError;
-
 /// Result of the sign iteration.
 pub(crate) struct SignResult {
     /// sign(H).
@@ -125,13 +123,42 @@ pub(crate) fn hamiltonian_sign(
     Err(SignFailure::NoConvergence(max_iterations, last_change))
 }
 
-/// S from sign(H): least-squares solution of [Z₁₂; Z₂₂ + I]·S = −[Z₁₁ + I; Z₂₁].
-/// Also returns σ_min/σ_max of the system matrix: a small value means an ill-conditioned
-/// basis of the stable subspace (an ill-conditioned CARE), which Newton's method then refines.
-pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64), DesignError> {
-    let n = z.nrows() / 2;
-    let mut m = DMatrix::zeros(2 * n, n);
-    let mut rhs = DMatrix::zeros(2 * n, n);
+/// A candidate Riccati solution extracted from sign(H).
+pub(crate) struct Candidate {
+    /// The symmetrised candidate S.
+    pub(crate) s: DMatrix<f64>,
+    /// Which formula produced it.
+    pub(crate) method: &'static str,
+}
+
+/// Least-squares solution of M·X = R by SVD (None if the SVD fails or X is not finite).
+fn least_squares(m: DMatrix<f64>, rhs: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let svd = nalgebra::SVD::try_new(m, true, true, f64::EPSILON, crate::linalg::MAX_ITERATIONS)?;
+    let x = svd.solve(rhs, 0.0).ok()?;
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Candidate solutions S from Z = sign(H), each exact in exact arithmetic; they differ in
+/// which rounding errors they amplify, so the caller keeps the best (smallest residual among
+/// the stabilising ones):
+///
+/// 1. Byers' least-squares form [Z₁₂; Z₂₂ + I]·S = −[Z₁₁ + I; Z₂₁] (columns of the
+///    projector onto the *unstable* subspace);
+/// 2. the stable projector P = (I − Z)/2 = [P₁; P₂] = [I; S]·P₁, i.e. S·P₁ = P₂ in the
+///    least-squares sense (its rows);
+/// 3. an orthonormal basis [U₁; U₂] of range(P) (column-pivoted QR), S = U₂·U₁⁻¹.
+///
+/// Also returns σ_min(U₁) (σ_max(U₁) ≤ 1): a small value means the stable subspace is nearly
+/// not a graph over the states (an ill-conditioned CARE), or U₁ has tiny entries that the QR
+/// basis only resolves to absolute accuracy, which is where forms 1 and 2 are better.
+pub(crate) fn riccati_candidates(z: &DMatrix<f64>) -> (Vec<Candidate>, f64) {
+    let n2 = z.nrows();
+    let n = n2 / 2;
+    let sym = |x: DMatrix<f64>| (&x + x.transpose()) * 0.5;
+    let mut out = Vec::new();
+    // 1. Byers.
+    let mut m = DMatrix::zeros(n2, n);
+    let mut rhs = DMatrix::zeros(n2, n);
     for i in 0..n {
         for j in 0..n {
             let id = if i == j { 1.0 } else { 0.0 };
@@ -141,33 +168,43 @@ pub(crate) fn riccati_from_sign(z: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64),
             rhs[(n + i, j)] = -z[(n + i, j)];
         }
     }
-    let svd = nalgebra::SVD::try_new(m, true, true, f64::EPSILON, 0).ok_or_else(|| {
-        DesignError::NoConvergence {
-            stage: "the SVD of the sign function's subspace",
-            iterations: 0,
-            detail: "nalgebra's SVD failed".into(),
+    if let Some(x) = least_squares(m, &rhs) {
+        out.push(Candidate {
+            s: sym(x),
+            method: "least squares on the unstable projector (Byers)",
+        });
+    }
+    // 2. Stable projector rows: P₁ᵀ·Sᵀ = P₂ᵀ.
+    let projector = (DMatrix::<f64>::identity(n2, n2) - z) * 0.5;
+    let p1t = projector.view((0, 0), (n, n2)).transpose();
+    let p2t = projector.view((n, 0), (n, n2)).transpose();
+    if let Some(x) = least_squares(p1t, &p2t) {
+        out.push(Candidate {
+            s: sym(x),
+            method: "least squares on the stable projector",
+        });
+    }
+    // 3. Orthonormal basis of the stable subspace.
+    let q = projector.col_piv_qr().q();
+    let u1 = q.view((0, 0), (n, n)).into_owned();
+    let u2 = q.view((n, 0), (n, n)).into_owned();
+    let sigma = nalgebra::SVD::try_new(
+        u1.clone(),
+        false,
+        false,
+        f64::EPSILON,
+        crate::linalg::MAX_ITERATIONS,
+    )
+    .map(|s| s.singular_values.min())
+    .unwrap_or(f64::NAN);
+    // S·U₁ = U₂  ⇔  U₁ᵀ·Sᵀ = U₂ᵀ.
+    if let Some(x) = u1.transpose().lu().solve(&u2.transpose()) {
+        if x.iter().all(|v| v.is_finite()) {
+            out.push(Candidate {
+                s: sym(x),
+                method: "orthonormal basis of the stable subspace",
+            });
         }
-    })?;
-    let smax = svd.singular_values.max();
-    let smin = svd.singular_values.min();
-    if smin.is_nan() || smin <= 0.0 || smax.is_nan() || !smax.is_finite() {
-        return Err(DesignError::NoStabilisingSolution {
-            reason: format!(
-                "the stable invariant subspace of the Hamiltonian is not a graph over the states \
-                 ([Z₁₂; Z₂₂ + I] has singular values from {smin:e} to {smax:e}); typically an \
-                 unstable mode that is uncontrollable"
-            ),
-        });
     }
-    let s = svd
-        .solve(&rhs, 0.0)
-        .map_err(|e| DesignError::NoStabilisingSolution {
-            reason: format!("least-squares solve failed: {e}"),
-        })?;
-    if !s.iter().all(|x| x.is_finite()) {
-        return Err(DesignError::NoStabilisingSolution {
-            reason: "the solution from the sign function is not finite".into(),
-        });
-    }
-    Ok(((&s + s.transpose()) * 0.5, smin / smax))
+    (out, sigma)
 }

@@ -117,7 +117,7 @@ pub(crate) fn symmetrised(m: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// Smallest and largest eigenvalue of the symmetric matrix `m` (unscaled, for messages).
 fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
-    match SymmetricEigen::try_new(m.clone(), f64::EPSILON, 0) {
+    match SymmetricEigen::try_new(m.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
         Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
         None => (f64::NAN, f64::NAN),
     }
@@ -146,7 +146,7 @@ fn scaled_min_eigenvalue(m: &DMatrix<f64>, tol: f64) -> f64 {
         }
     }
     let scaled = DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j]);
-    match SymmetricEigen::try_new(scaled, f64::EPSILON, 0) {
+    match SymmetricEigen::try_new(scaled, f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
         Some(e) => e.eigenvalues.min(),
         None => f64::NAN,
     }

@@ -306,16 +306,17 @@ fn carex_4_1_n_fold_integrator_chain() {
     // Butterworth poles of radius (q/r)^{1/2n} = 1, and A − BK is in companion form, so
     // K = (a_0, …, a_{n−1}), the Butterworth coefficients.
     //
-    // The CARE's condition number grows exponentially with n (measured forward errors:
-    // 4e-14 at n = 10, 1.3e-9 at n = 21 — CAREX's default size —, 1e-5 at n = 30), so the
-    // tolerances follow κ·ε; at n = 30 the problem is at the limit of double precision and
-    // only the residual and the Butterworth pole pattern are checked tightly.
+    // Called ill-conditioned because S is strongly graded (its entries grow like products of
+    // Butterworth coefficients); with the residual evaluated in compensated arithmetic the
+    // Newton refinement recovers K to ~1e-14 up to n = 30 (measured: 2e-15 at n = 21, CAREX's
+    // default size, 7e-15 at n = 30). Plain double-precision residuals stagnate at 1e-9
+    // (n = 21) and 1e-5 (n = 30).
     for &(n, tol, res_tol) in &[
         (2, 1e-13, 1e-14),
-        (5, 1e-12, 1e-14),
-        (10, 1e-11, 1e-14),
-        (21, 1e-7, 1e-14),
-        (30, 1e-3, 1e-10),
+        (5, 1e-13, 1e-14),
+        (10, 1e-13, 1e-14),
+        (21, 1e-12, 1e-14),
+        (30, 1e-11, 1e-14),
     ] {
         let a = DMatrix::from_fn(n, n, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
         let mut b = DMatrix::zeros(n, 1);
@@ -338,7 +339,7 @@ fn carex_4_1_n_fold_integrator_chain() {
         assert!(sol.diagnostics.relative_residual <= res_tol);
         for p in &sol.closed_loop_poles {
             // Roots of a degree-n polynomial are sensitive: the pole accuracy drops with n.
-            let pole_tol = if n <= 21 { 1e-6 } else { 1e-2 };
+            let pole_tol = if n <= 21 { 1e-6 } else { 1e-3 };
             assert!(
                 (p.norm() - 1.0).abs() < pole_tol,
                 "n={n}: pole {p} off the unit circle"
