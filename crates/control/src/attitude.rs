@@ -89,7 +89,9 @@ pub fn euler_rate_matrix<T: Real>(eta_rad: &Vector3<T>, cos_theta_min: T) -> (Ma
     let (stheta, ctheta_raw) = eta_rad[1].sin_cos();
     let guarded = !(ctheta_raw >= cos_theta_min);
     let ctheta = if guarded { cos_theta_min } else { ctheta_raw };
-    let ttheta = stheta / ctheta;
+    // One division: 1/cos θ, then products.
+    let sec = T::one() / ctheta;
+    let ttheta = stheta * sec;
     let zero = T::zero();
     let w = Matrix3::new(
         T::one(),
@@ -99,8 +101,8 @@ pub fn euler_rate_matrix<T: Real>(eta_rad: &Vector3<T>, cos_theta_min: T) -> (Ma
         cphi,
         -sphi,
         zero,
-        sphi / ctheta,
-        cphi / ctheta,
+        sphi * sec,
+        cphi * sec,
     );
     (w, guarded)
 }

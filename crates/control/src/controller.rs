@@ -413,8 +413,12 @@ impl<T: Real> AttitudeController<T> {
 
         // 3-5. Eq. 18: u = u_LQR + u_dist.
         let u_lqr = self.law.control(&x);
-        let u_dist = self.observer.compensation(&x.x1);
         let delta_hat = self.observer.estimate(&x.x1);
+        let u_dist = if self.settings.observer.enabled {
+            -delta_hat
+        } else {
+            Vector3::zeros()
+        };
         let u = u_lqr + u_dist;
 
         // 6. Allocation.

@@ -56,6 +56,8 @@ struct Coefficients<T: Real> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Prefilter<T: Real> {
     tau_s: Vector3<T>,
+    /// a = −1/τ per axis.
+    a: Vector3<T>,
     r_rad: Vector3<T>,
     r_dot_rad_s: Vector3<T>,
     cached_h_s: T,
@@ -70,6 +72,7 @@ impl<T: Real> Prefilter<T> {
         let zero = Vector3::zeros();
         Ok(Self {
             tau_s,
+            a: tau_s.map(|t| -T::one() / t),
             r_rad: zero,
             r_dot_rad_s: zero,
             cached_h_s: -T::one(),
@@ -98,7 +101,7 @@ impl<T: Real> Prefilter<T> {
         let two = T::lit(2.0);
         let mut r_ddot = Vector3::zeros();
         for i in 0..3 {
-            let a = -T::one() / self.tau_s[i];
+            let a = self.a[i];
             r_ddot[i] = a * a * (p_rad[i] - self.r_rad[i]) + two * a * self.r_dot_rad_s[i];
         }
         FilteredReference {
