@@ -1,73 +1,80 @@
-//! Robustness analysis of section 4: the observer filter, the closed-loop
-//! disturbance transfer and δ_G of Theorem 9.
+//! Robustness analysis of section 4: δ_G of Theorem 9 (eq. 35) and its dependence on the
+//! observer bandwidths.
 //!
-//! With the observer's estimate Δ̂ = G(s)·Δ and u_dist = −Δ̂ (eqs. 29, 30), the
-//! closed loop of eq. 25 sees the residual disturbance (I − G(s))·Δ:
+//! With the observer's estimate Δ̂ = G(s)·Δ and u_dist = −Δ̂ (eqs. 28–30), the closed loop of
+//! eq. 25 sees the residual disturbance (I − G(s))·Δ:
 //!
-//! x(s) = (sI − A_H)⁻¹·B·(I − G(s))·Δ(s),  A_H = A − B·K (eq. 25),
+//! x(s) = (sI − A_H)⁻¹·B·(I − G(s))·Δ(s),  A_H = A − BK (eq. 25),
 //!
 //! and eq. 35 bounds ‖x‖_∞ ≤ ξ_x(0) + δ_G·‖Δ‖_∞ with
 //!
 //! δ_G = ‖(sI − A_H)⁻¹·B·(I − G(s))‖₁,
 //!
 //! the L1 (peak-to-peak) norm: for the impulse response h(t) (9×3),
-//! δ_G = max_k ∫₀^∞ Σ_j |h_kj(t)| dt (the largest row sum over the outputs).
-//! Theorem 9: δ_G falls towards 0 as the bandwidths g grow, because
-//! I − G(s) → 0.
+//! δ_G = max_k ∫₀^∞ Σ_j |h_kj(t)| dt (the largest row sum over the 9 outputs). As the
+//! bandwidths g grow, I − G(s) → 0 and δ_G → 0 (Theorem 9).
 //!
-//! ## Computation
-//! The transfer is realised exactly: per axis I − G(s) = (s² + 2gs)/(s + g)²,
-//! with G realised by ż₁ = −g·z₁ + z₂, ż₂ = −g·z₂ + g²·Δ, y = z₁, so that
+//! ## Computation ([`l1_norm`], for any stable realisation (A, B, C, D))
+//! - **Exact sampling**: on the Parlett–Reinsch balanced realisation, h(t) = C·e^{At}·B and
+//!   ḣ(t) = C·A·e^{At}·B are propagated by exact one-step matrices e^{Aτ} (nalgebra's Padé
+//!   exponential), one per step length τ.
+//! - **Adaptive geometric grid**: step lengths are powers of two, τ = α/|λ|max of the modes
+//!   still alive (a mode λ counts as decayed after ln(10¹⁸)/|Re λ|), growing by at most a
+//!   factor 2 per step. The literal design (closed-loop poles near 10⁻³ rad/s, observer poles
+//!   at 1–5 rad/s) takes a few hundred steps instead of the 10⁸ a uniform grid would need.
+//! - **Quadrature of |h|**: on each step, the cubic Hermite interpolant of h (from h and ḣ
+//!   at both ends) is integrated in absolute value exactly, splitting at its roots: O(τ⁴) also
+//!   across sign changes.
+//! - **Refinement**: every step is halved until two resolutions agree to the requested
+//!   relative tolerance; the difference is the (conservative, ≈ 15× the O(τ⁴) error of the
+//!   finer one) quadrature error estimate.
+//! - **Tail bound**: with AᵀP + PA = −I ([`crate::lyapunov`]), V = xᵀPx decays at least as
+//!   e^{−t/λmax(P)}, so ∫_T^∞ |c_kᵀx| dt ≤ 2λmax(P)·√(c_kᵀP⁻¹c_k)·√(x(T)ᵀPx(T)) for each
+//!   output and input: a rigorous bound. The horizon is extended until it is below 1 % of
+//!   the tolerance.
 //!
-//! ```text
-//! d/dt [x; z] = [[A_H, −B·C_z], [0, A_z]]·[x; z] + [B; B_z]·Δ,   h(t) = [I 0]·e^{Āt}·B̄.
-//! ```
-//!
-//! h is sampled exactly by repeated multiplication with e^{Ā·τ} on a grid made
-//! of segments of equal steps, each segment's step twice the previous one's
-//! (the dynamics span from g ≈ 5 rad/s to the literal design's 10⁻³ rad/s
-//! poles), and |h| is integrated by the trapezoid rule. The grid is refined
-//! (steps halved) until two resolutions agree to the requested tolerance; the
-//! reported error estimate is the difference between the last two
-//! resolutions plus a bound on the tail beyond the horizon,
-//! ‖h(T)‖₁/σ with σ the slowest decay rate.
+//! The reported error estimate is the quadrature estimate plus the tail bound.
 
+use nalgebra::{Complex, DMatrix, DVector, SMatrix, SymmetricEigen, Vector3};
+
+use crate::balance;
 use crate::error::DesignError;
-use nalgebra::{Complex, DMatrix, Matrix3, SMatrix, Vector3};
+use crate::linalg;
+use crate::lyapunov;
+use crate::system::{self, StateSpace};
 
-/// Eq. 29 per axis: G(jω) = g²/(jω + g)².
-pub fn observer_filter_response(g_rad_s: f64, omega_rad_s: f64) -> Complex<f64> {
-    let s = Complex::new(0.0, omega_rad_s);
-    let d = s + g_rad_s;
-    Complex::new(g_rad_s * g_rad_s, 0.0) / (d * d)
-}
+pub use crate::frequency::{
+    disturbance_to_error, log_grid, magnitude_phase_deg, observer_filter_response,
+};
 
-/// Settings of the δ_G computation.
+/// Settings of the L1 norm (δ_G) computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct L1Settings {
-    /// Relative accuracy asked of δ_G. Default 1e-6.
+    /// Relative accuracy asked of the norm. Default 1e-6.
     pub rel_tol: f64,
-    /// Steps per segment on the coarsest grid. Default 400.
-    pub steps_per_segment: usize,
-    /// Horizon as a multiple of the slowest time constant 1/σ. Default 40.
-    pub horizon_time_constants: f64,
+    /// Step length on the coarsest grid, as a fraction α of the time constant 1/|λ| of the
+    /// fastest mode still alive. Default 0.25.
+    pub resolution: f64,
     /// Most refinements (halvings of every step). Default 6.
     pub max_refinements: usize,
+    /// Most samples (steps) on one grid, including the horizon extension. Default 2 000 000.
+    pub max_samples: usize,
 }
 
 impl Default for L1Settings {
     fn default() -> Self {
         Self {
             rel_tol: 1e-6,
-            steps_per_segment: 400,
-            horizon_time_constants: 40.0,
+            resolution: 0.25,
             max_refinements: 6,
+            max_samples: 2_000_000,
         }
     }
 }
 
 impl L1Settings {
-    /// Checks the settings.
+    /// Checks the settings: `rel_tol` in (0, 1), `resolution` in (0, 2], at least 1000
+    /// samples.
     pub fn validate(&self) -> Result<(), DesignError> {
         if !(self.rel_tol.is_finite() && self.rel_tol > 0.0 && self.rel_tol < 1.0) {
             return Err(DesignError::InvalidSettings {
@@ -76,123 +83,357 @@ impl L1Settings {
                 reason: "must lie in (0, 1)",
             });
         }
-        if self.steps_per_segment < 16 {
+        if !(self.resolution.is_finite() && self.resolution > 0.0 && self.resolution <= 2.0) {
             return Err(DesignError::InvalidSettings {
-                field: "steps_per_segment",
-                value: self.steps_per_segment.to_string(),
-                reason: "must be at least 16",
+                field: "resolution",
+                value: self.resolution.to_string(),
+                reason: "must lie in (0, 2] (steps of at most two time constants)",
             });
         }
-        if !(self.horizon_time_constants.is_finite() && self.horizon_time_constants >= 10.0) {
+        if self.max_samples < 1000 {
             return Err(DesignError::InvalidSettings {
-                field: "horizon_time_constants",
-                value: self.horizon_time_constants.to_string(),
-                reason: "must be at least 10 (the tail bound grows as e^-horizon)",
+                field: "max_samples",
+                value: self.max_samples.to_string(),
+                reason: "must be at least 1000",
             });
         }
         Ok(())
     }
 }
 
-/// δ_G with its diagnostics.
+/// The L1 norm of a system with its diagnostics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct L1Norm {
+    /// max_k (Σ_j |D_kj| + ∫₀^∞ Σ_j |h_kj(t)| dt).
+    pub value: f64,
+    /// Estimated absolute error: quadrature estimate plus tail bound.
+    pub error_estimate: f64,
+    /// The rigorous bound on the neglected tail ∫_T^∞ (largest over the outputs).
+    pub tail_bound: f64,
+    /// The row sums, one per output.
+    pub row_norms: Vec<f64>,
+    /// Integration horizon T, s.
+    pub horizon_s: f64,
+    /// Steps on the finest grid.
+    pub samples: usize,
+    /// Refinements used.
+    pub refinements: usize,
+    /// Whether the error estimate is within `rel_tol`·value.
+    pub converged: bool,
+}
+
+/// δ_G of Theorem 9 with its diagnostics (the [`L1Norm`] of the 9-output map).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeltaG {
     /// δ_G = max_k ∫ Σ_j |h_kj| dt.
     pub value: f64,
-    /// Estimated absolute error: last refinement difference plus the tail bound.
+    /// Estimated absolute error: quadrature estimate plus tail bound.
     pub error_estimate: f64,
-    /// ∫ Σ_j |h_kj| dt for each of the 9 outputs (x1, x2, x3 per axis).
+    /// The rigorous bound on the neglected tail.
+    pub tail_bound: f64,
+    /// ∫ Σ_j |h_kj| dt for each of the 9 outputs (x₁, x₂, x₃ per axis).
     pub row_norms: [f64; 9],
     /// Integration horizon, s.
     pub horizon_s: f64,
+    /// Steps on the finest grid.
+    pub samples: usize,
     /// Refinements used.
     pub refinements: usize,
     /// Whether the requested tolerance was met.
     pub converged: bool,
 }
 
-fn check_g(g: &Vector3<f64>) -> Result<(), DesignError> {
-    for (i, &v) in g.iter().enumerate() {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(DesignError::InvalidParameter {
-                name: format!("g[{i}]"),
-                value: v.to_string(),
-                reason: "observer bandwidths must be positive and finite",
-            });
+/// ∫₀^h |p(t)| dt for the cubic Hermite interpolant p with p(0) = y0, p(h) = y1,
+/// p'(0) = d0, p'(h) = d1, exactly (split at the roots of p).
+fn abs_integral_hermite(h: f64, y0: f64, y1: f64, d0: f64, d1: f64) -> f64 {
+    // p(τ) = c0 + c1 τ + c2 τ² + c3 τ³ on τ ∈ [0, 1].
+    let c0 = y0;
+    let c1 = h * d0;
+    let c2 = -3.0 * y0 - 2.0 * h * d0 + 3.0 * y1 - h * d1;
+    let c3 = 2.0 * y0 + h * d0 - 2.0 * y1 + h * d1;
+    let p = |t: f64| ((c3 * t + c2) * t + c1) * t + c0;
+    let big_p = |t: f64| (((0.25 * c3 * t + c2 / 3.0) * t + 0.5 * c1) * t + c0) * t;
+    // Monotone pieces: split at the roots of p'(τ) = c1 + 2c2 τ + 3c3 τ² in (0, 1).
+    let mut cuts = [0.0f64; 4];
+    let mut nc = 1;
+    let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
+    let mut push = |t: f64| {
+        if t > 0.0 && t < 1.0 && nc < 3 {
+            cuts[nc] = t;
+            nc += 1;
         }
-    }
-    Ok(())
-}
-
-/// The augmented realisation (Ā 15×15, B̄ 15×3) of (sI − A_H)⁻¹·B·(I − G(s)).
-fn augmented(
-    a_h: &SMatrix<f64, 9, 9>,
-    b: &SMatrix<f64, 9, 3>,
-    g: &Vector3<f64>,
-) -> (DMatrix<f64>, DMatrix<f64>) {
-    let mut a = DMatrix::zeros(15, 15);
-    let mut bb = DMatrix::zeros(15, 3);
-    for i in 0..9 {
-        for j in 0..9 {
-            a[(i, j)] = a_h[(i, j)];
-        }
-        for j in 0..3 {
-            bb[(i, j)] = b[(i, j)];
-        }
-    }
-    for axis in 0..3 {
-        let z1 = 9 + 2 * axis;
-        let z2 = z1 + 1;
-        a[(z1, z1)] = -g[axis];
-        a[(z1, z2)] = 1.0;
-        a[(z2, z2)] = -g[axis];
-        bb[(z2, axis)] = g[axis] * g[axis];
-        // x gets B·(Δ − z1): the −B·C_z block.
-        for i in 0..9 {
-            a[(i, z1)] = -b[(i, axis)];
-        }
-    }
-    (a, bb)
-}
-
-/// Integrates Σ_j |h_kj| over the grid: `segments` segments of `n` steps, the
-/// first of length `tau0`, each next one doubling. Returns the row integrals
-/// and ‖h(T)‖ rows at the end.
-fn integrate_abs(
-    a: &DMatrix<f64>,
-    bb: &DMatrix<f64>,
-    tau0: f64,
-    n: usize,
-    segments: usize,
-) -> ([f64; 9], [f64; 9]) {
-    let mut xi = bb.clone(); // e^{Ā t}·B̄ at t = 0
-    let row_abs = |m: &DMatrix<f64>| {
-        let mut r = [0.0; 9];
-        for (k, rk) in r.iter_mut().enumerate() {
-            *rk = (0..3).map(|j| m[(k, j)].abs()).sum();
-        }
-        r
     };
-    let mut acc = [0.0; 9];
-    let mut prev = row_abs(&xi);
-    let mut tau = tau0;
-    for _ in 0..segments {
-        let phi = (a * tau).exp();
-        for _ in 0..n {
-            xi = &phi * &xi;
-            let cur = row_abs(&xi);
-            for k in 0..9 {
-                acc[k] += 0.5 * tau * (prev[k] + cur[k]);
+    if qa.abs() > 1e-14 * (qb.abs() + qc.abs()) {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let sq = disc.sqrt();
+            let qq = -0.5 * (qb + qb.signum() * sq);
+            if qq != 0.0 {
+                push(qq / qa);
+                push(qc / qq);
+            } else {
+                push(0.0);
             }
-            prev = cur;
         }
-        tau *= 2.0;
+    } else if qb != 0.0 {
+        push(-qc / qb);
     }
-    (acc, prev)
+    cuts[1..nc].sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+    cuts[nc] = 1.0;
+    let mut total = 0.0;
+    for k in 0..nc {
+        let (a, b) = (cuts[k], cuts[k + 1]);
+        let (pa, pb) = (p(a), p(b));
+        if pa * pb < 0.0 {
+            // One root on a monotone piece: bisection to machine precision.
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if p(mid) * pa > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo <= f64::EPSILON * hi {
+                    break;
+                }
+            }
+            let r = 0.5 * (lo + hi);
+            total += (big_p(r) - big_p(a)).abs() + (big_p(b) - big_p(r)).abs();
+        } else {
+            total += (big_p(b) - big_p(a)).abs();
+        }
+    }
+    h * total
 }
 
-/// δ_G of Theorem 9 for the closed loop A_H (9×9), B (9×3) of eqs. 16, 25 and
-/// observer bandwidths g (eq. 29).
+/// A realisation prepared for integration: balanced, with its time scales and tail
+/// certificate.
+struct Prepared {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    ca: DMatrix<f64>,
+    /// (|λ|, decay time ln(10¹⁸)/|Re λ|) per mode, by decreasing |λ|.
+    modes: Vec<(f64, f64)>,
+    /// (2·λmax(P), √(c_kᵀP⁻¹c_k) per output, P) if the Lyapunov certificate exists.
+    certificate: Option<(f64, Vec<f64>, DMatrix<f64>)>,
+    /// Slowest decay rate (for the fallback tail estimate).
+    slowest: f64,
+}
+
+fn prepare(sys: &StateSpace) -> Result<Prepared, DesignError> {
+    let d = balance::parlett_reinsch(&sys.a, 100);
+    let dinv = d.map(|x| 1.0 / x);
+    let a = balance::similarity(&sys.a, &d);
+    let b = balance::scale_rows_cols(&sys.b, &dinv, &DVector::from_element(sys.inputs(), 1.0));
+    let c = balance::scale_rows_cols(&sys.c, &DVector::from_element(sys.outputs(), 1.0), &d);
+    let ev = linalg::eigenvalues(&a, "the eigenvalues of the realisation")?;
+    let worst = ev
+        .iter()
+        .copied()
+        .max_by(|x, y| x.re.partial_cmp(&y.re).unwrap_or(std::cmp::Ordering::Equal))
+        .unwrap_or(Complex::new(f64::NAN, 0.0));
+    if worst.re.is_nan() || worst.re >= 0.0 {
+        return Err(DesignError::NotHurwitz {
+            name: "A (of the disturbance-to-state map)",
+            eigenvalue: worst,
+        });
+    }
+    let life = (1e18f64).ln();
+    let mut modes: Vec<(f64, f64)> = ev.iter().map(|l| (l.norm(), life / -l.re)).collect();
+    modes.sort_by(|x, y| y.0.partial_cmp(&x.0).unwrap_or(std::cmp::Ordering::Equal));
+    let slowest = ev.iter().map(|l| -l.re).fold(f64::INFINITY, f64::min);
+    let n = a.nrows();
+    let certificate = lyapunov::solve_lyapunov(&a, &(-DMatrix::<f64>::identity(n, n)))
+        .ok()
+        .and_then(|p| {
+            let eig = SymmetricEigen::try_new(p.clone(), f64::EPSILON, linalg::MAX_ITERATIONS)?;
+            let lmax = eig.eigenvalues.max();
+            let chol = p.clone().cholesky()?;
+            let w = (0..c.nrows())
+                .map(|k| {
+                    let ck = c.row(k).transpose();
+                    ck.dot(&chol.solve(&ck)).max(0.0).sqrt()
+                })
+                .collect::<Vec<_>>();
+            (lmax.is_finite() && lmax > 0.0).then_some((2.0 * lmax, w, p))
+        });
+    let ca = &c * &a;
+    Ok(Prepared {
+        a,
+        b,
+        c,
+        ca,
+        modes,
+        certificate,
+        slowest,
+    })
+}
+
+/// One integration on the grid: the coarse schedule with each step split into 2^`split`.
+struct Run {
+    rows: Vec<f64>,
+    tail: f64,
+    horizon: f64,
+    samples: usize,
+    complete: bool,
+}
+
+fn tail_bound(p: &Prepared, x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
+    match &p.certificate {
+        Some((two_lmax, w, pm)) => {
+            let mut v = 0.0;
+            for j in 0..x.ncols() {
+                let xj = x.column(j);
+                v += (xj.dot(&(pm * xj))).max(0.0).sqrt();
+            }
+            w.iter().map(|wk| two_lmax * wk * v).fold(0.0, f64::max)
+        }
+        // No certificate: the slowest mode's decay applied to the current output (an
+        // estimate, not a bound).
+        None => {
+            (0..y.nrows())
+                .map(|k| y.row(k).iter().map(|v| v.abs()).sum::<f64>())
+                .fold(0.0, f64::max)
+                / p.slowest
+        }
+    }
+}
+
+fn integrate(p: &Prepared, base_step: f64, split: u32, settings: &L1Settings) -> Run {
+    let (nout, nin) = (p.c.nrows(), p.b.ncols());
+    let mut cache: Vec<(i32, DMatrix<f64>)> = Vec::new();
+    let mut phi = |level: i32| -> DMatrix<f64> {
+        if let Some((_, m)) = cache.iter().find(|(l, _)| *l == level) {
+            return m.clone();
+        }
+        let tau = base_step * 2f64.powi(level);
+        let m = (&p.a * tau).exp();
+        cache.push((level, m.clone()));
+        m
+    };
+    let mut x = p.b.clone();
+    let mut y = &p.c * &x;
+    let mut yd = &p.ca * &x;
+    let mut rows = vec![0.0; nout];
+    let mut t = 0.0;
+    let mut level = 0i32;
+    let mut samples = 0usize;
+    let decay_end = p.modes.iter().map(|m| m.1).fold(0.0, f64::max);
+    let sub = 2i32.pow(split);
+    loop {
+        // Coarse level for time t: the fastest mode still alive sets τ = α/|λ|.
+        let fastest_alive = p
+            .modes
+            .iter()
+            .find(|m| m.1 > t)
+            .map(|m| m.0)
+            .unwrap_or_else(|| p.modes.last().map(|m| m.0).unwrap_or(1.0));
+        let target = settings.resolution / fastest_alive.max(f64::MIN_POSITIVE);
+        let want = ((target / base_step).log2().floor() as i32).max(0);
+        level = want.min(level + 1);
+        if t >= decay_end {
+            let value = rows.iter().copied().fold(0.0, f64::max);
+            let tail = tail_bound(p, &x, &y);
+            if tail <= 0.01 * settings.rel_tol * value || value == 0.0 && tail == 0.0 {
+                return Run {
+                    rows,
+                    tail,
+                    horizon: t,
+                    samples,
+                    complete: true,
+                };
+            }
+        }
+        if samples >= settings.max_samples {
+            let tail = tail_bound(p, &x, &y);
+            return Run {
+                rows,
+                tail,
+                horizon: t,
+                samples,
+                complete: false,
+            };
+        }
+        let fine = level - split as i32;
+        let m = phi(fine);
+        let tau = base_step * 2f64.powi(fine);
+        for _ in 0..sub {
+            let xn = &m * &x;
+            let yn = &p.c * &xn;
+            let ydn = &p.ca * &xn;
+            for k in 0..nout {
+                for j in 0..nin {
+                    rows[k] +=
+                        abs_integral_hermite(tau, y[(k, j)], yn[(k, j)], yd[(k, j)], ydn[(k, j)]);
+                }
+            }
+            x = xn;
+            y = yn;
+            yd = ydn;
+            t += tau;
+            samples += 1;
+        }
+    }
+}
+
+/// The L1 norm max_k (Σ_j |D_kj| + ∫₀^∞ Σ_j |h_kj(t)| dt) of a stable system, with a stated
+/// accuracy (see the module doc for the method).
+pub fn l1_norm(sys: &StateSpace, settings: &L1Settings) -> Result<L1Norm, DesignError> {
+    settings.validate()?;
+    let sys = StateSpace::new(sys.a.clone(), sys.b.clone(), sys.c.clone(), sys.d.clone())?;
+    let p = prepare(&sys)?;
+    let fastest = p.modes.first().map(|m| m.0).unwrap_or(1.0);
+    let base_step = settings.resolution / fastest.max(f64::MIN_POSITIVE);
+    let feed: Vec<f64> = (0..sys.outputs())
+        .map(|k| sys.d.row(k).iter().map(|v| v.abs()).sum())
+        .collect();
+    let value_of = |r: &Run| -> f64 {
+        r.rows
+            .iter()
+            .zip(&feed)
+            .map(|(a, b)| a + b)
+            .fold(0.0, f64::max)
+    };
+    let mut coarse = integrate(&p, base_step, 0, settings);
+    let mut refinements = 0;
+    let (fine, diff) = loop {
+        refinements += 1;
+        let fine = integrate(&p, base_step, refinements as u32, settings);
+        let diff = coarse
+            .rows
+            .iter()
+            .zip(&fine.rows)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let value = value_of(&fine);
+        if diff + fine.tail <= settings.rel_tol * value
+            || refinements >= settings.max_refinements
+            || !fine.complete
+        {
+            break (fine, diff);
+        }
+        coarse = fine;
+    };
+    let value = value_of(&fine);
+    let error_estimate = diff + fine.tail;
+    Ok(L1Norm {
+        value,
+        error_estimate,
+        tail_bound: fine.tail,
+        row_norms: fine.rows.iter().zip(&feed).map(|(a, b)| a + b).collect(),
+        horizon_s: fine.horizon,
+        samples: fine.samples,
+        refinements,
+        converged: fine.complete
+            && p.certificate.is_some()
+            && error_estimate <= settings.rel_tol * value,
+    })
+}
+
+/// δ_G of Theorem 9 (eq. 35) for the closed loop A_H (9×9), B (9×3) of eqs. 16, 25 and
+/// observer bandwidths g (eq. 29): the L1 norm of (sI − A_H)⁻¹·B·(I − G(s)).
 pub fn delta_g(
     a_h: &SMatrix<f64, 9, 9>,
     b: &SMatrix<f64, 9, 3>,
@@ -200,78 +441,27 @@ pub fn delta_g(
     settings: &L1Settings,
 ) -> Result<DeltaG, DesignError> {
     settings.validate()?;
-    check_g(g)?;
-    if a_h.iter().chain(b.iter()).any(|x| !x.is_finite()) {
-        return Err(DesignError::InvalidParameter {
-            name: "A_H, B".into(),
-            value: "non-finite entry".into(),
-            reason: "the closed loop must be finite",
-        });
-    }
-    let (a, bb) = augmented(a_h, b, g);
-    let eig = a.complex_eigenvalues();
-    let mut slowest = f64::INFINITY;
-    let mut fastest: f64 = 0.0;
-    let mut worst = Complex::new(f64::NEG_INFINITY, 0.0);
-    for l in eig.iter() {
-        if l.re > worst.re {
-            worst = *l;
-        }
-        slowest = slowest.min(-l.re);
-        fastest = fastest.max(l.norm());
-    }
-    if worst.re >= 0.0 || worst.re.is_nan() {
-        return Err(DesignError::NotHurwitz {
-            name: "A_H (with the observer filter)",
-            eigenvalue: worst,
-        });
-    }
-    let horizon = settings.horizon_time_constants / slowest;
-    // First step resolves the fastest dynamics; segments double until the horizon.
-    let n0 = settings.steps_per_segment;
-    let tau0 = 0.5 / fastest / (n0 as f64 / 16.0).max(1.0);
-    // Sum over segments of n·tau0·2^i = n·tau0·(2^S − 1) ≥ horizon.
-    let segments = ((horizon / (n0 as f64 * tau0) + 1.0).log2().ceil() as usize).max(1);
-    let mut refine = 0;
-    let mut n = n0;
-    let mut tau = tau0;
-    let (mut rows, mut tail_rows) = integrate_abs(&a, &bb, tau, n, segments);
-    let mut diff = f64::INFINITY;
-    let mut converged = false;
-    while refine < settings.max_refinements {
-        refine += 1;
-        n *= 2;
-        tau *= 0.5;
-        let (r2, t2) = integrate_abs(&a, &bb, tau, n, segments);
-        let v1 = rows.iter().cloned().fold(0.0, f64::max);
-        let v2 = r2.iter().cloned().fold(0.0, f64::max);
-        // Trapezoid error is O(τ²) where |h| is smooth (v2's error ≈ |v2 − v1|/3),
-        // but |h| has kinks where h changes sign; keep the whole difference
-        // as the (conservative) estimate.
-        diff = (v2 - v1).abs();
-        rows = r2;
-        tail_rows = t2;
-        if diff <= settings.rel_tol * v2 {
-            converged = true;
-            break;
-        }
-    }
-    let value = rows.iter().cloned().fold(0.0, f64::max);
-    let tail = tail_rows.iter().cloned().fold(0.0, f64::max) / slowest;
-    // The total time covered by the grid, for the record.
-    let covered = n as f64 * tau * ((1u64 << segments.min(62)) as f64 - 1.0);
+    system::check_bandwidths(g.as_slice())?;
+    let a = DMatrix::from_column_slice(9, 9, a_h.as_slice());
+    let bd = DMatrix::from_column_slice(9, 3, b.as_slice());
+    let sys = system::disturbance_loop(&a, &bd, Some(g.as_slice()))?;
+    let n = l1_norm(&sys, settings)?;
+    let mut rows = [0.0; 9];
+    rows.copy_from_slice(&n.row_norms);
     Ok(DeltaG {
-        value,
-        error_estimate: diff + tail,
+        value: n.value,
+        error_estimate: n.error_estimate,
+        tail_bound: n.tail_bound,
         row_norms: rows,
-        horizon_s: covered,
-        refinements: refine,
-        converged: converged && tail <= settings.rel_tol * value.max(f64::MIN_POSITIVE),
+        horizon_s: n.horizon_s,
+        samples: n.samples,
+        refinements: n.refinements,
+        converged: n.converged,
     })
 }
 
-/// δ_G for bandwidths c·g0 over the scale factors `scales` (Remark 10's knob):
-/// it falls as c grows (Theorem 9).
+/// δ_G for bandwidths c·g0 over the scale factors `scales` (Remark 10's tuning knob): it
+/// falls as c grows (Theorem 9).
 pub fn delta_g_sweep(
     a_h: &SMatrix<f64, 9, 9>,
     b: &SMatrix<f64, 9, 3>,
@@ -293,91 +483,36 @@ pub fn delta_g_sweep(
     Ok(out)
 }
 
-/// `n` frequencies spaced logarithmically from `lo` to `hi` rad/s.
-pub fn log_grid(lo_rad_s: f64, hi_rad_s: f64, n: usize) -> Result<Vec<f64>, DesignError> {
-    if !(lo_rad_s.is_finite() && lo_rad_s > 0.0 && hi_rad_s.is_finite() && hi_rad_s > lo_rad_s) {
-        return Err(DesignError::InvalidParameter {
-            name: "frequency range".into(),
-            value: format!("[{lo_rad_s}, {hi_rad_s}]"),
-            reason: "needs 0 < lo < hi, both finite",
-        });
-    }
-    if n < 2 {
-        return Err(DesignError::InvalidParameter {
-            name: "n".into(),
-            value: n.to_string(),
-            reason: "a grid needs at least two points",
-        });
-    }
-    let (a, b) = (lo_rad_s.ln(), hi_rad_s.ln());
-    Ok((0..n)
-        .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
-        .collect())
-}
-
-/// The disturbance-to-attitude-error map Δ → x1 at one frequency (3×3):
-/// C₁·(jωI − A_H)⁻¹·B·(I − G(jω)) with the observer, C₁·(jωI − A_H)⁻¹·B
-/// without (`g = None`).
-pub fn disturbance_to_error(
-    a_h: &SMatrix<f64, 9, 9>,
-    b: &SMatrix<f64, 9, 3>,
-    g: Option<&Vector3<f64>>,
-    omega_rad_s: f64,
-) -> Result<Matrix3<Complex<f64>>, DesignError> {
-    if let Some(g) = g {
-        check_g(g)?;
-    }
-    let n = 9;
-    let mut m = DMatrix::<Complex<f64>>::zeros(n, n);
-    for i in 0..n {
-        for j in 0..n {
-            m[(i, j)] = Complex::new(-a_h[(i, j)], 0.0);
-        }
-        m[(i, i)] += Complex::new(0.0, omega_rad_s);
-    }
-    let mut rhs = DMatrix::<Complex<f64>>::zeros(n, 3);
-    for i in 0..n {
-        for j in 0..3 {
-            let f = match g {
-                Some(g) => Complex::new(1.0, 0.0) - observer_filter_response(g[j], omega_rad_s),
-                None => Complex::new(1.0, 0.0),
-            };
-            rhs[(i, j)] = Complex::new(b[(i, j)], 0.0) * f;
-        }
-    }
-    let x = m.lu().solve(&rhs).ok_or(DesignError::InvalidParameter {
-        name: "omega".into(),
-        value: omega_rad_s.to_string(),
-        reason: "jω is an eigenvalue of A_H",
-    })?;
-    Ok(Matrix3::from_fn(|i, j| x[(i, j)]))
-}
-
-/// Magnitude and phase of one transfer value: (|H|, arg H in deg).
-pub fn magnitude_phase_deg(h: Complex<f64>) -> (f64, f64) {
-    (h.norm(), h.arg().to_degrees())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn filter_matches_eq29() {
-        for (g, w) in [(1.0, 1.2), (5.0, 0.5), (2.0, 10.0)] {
-            let h = observer_filter_response(g, w);
-            let (mag, ph) = magnitude_phase_deg(h);
-            assert!((mag - g * g / (w * w + g * g)).abs() < 1e-14);
-            assert!((ph + 2.0 * (w / g).atan().to_degrees()).abs() < 1e-10);
-        }
+    fn hermite_integral_of_a_cubic_with_a_root() {
+        // p(t) = t − 0.5 on [0, 1]: ∫|p| = 1/4.
+        let v = abs_integral_hermite(1.0, -0.5, 0.5, 1.0, 1.0);
+        assert!((v - 0.25).abs() < 1e-15);
+        // p(t) = t³ − t on [0, 2] (roots 0, 1): ∫|p| = 1/4 + (4 − 2 − (1/4 − 1/2)) = 2.5.
+        let v = abs_integral_hermite(2.0, 0.0, 6.0, -1.0, 11.0);
+        assert!((v - 2.5).abs() < 1e-14, "{v}");
+        // Positive quadratic: exact.
+        let v = abs_integral_hermite(1.0, 1.0, 4.0, 2.0, 4.0); // (t + 1)²
+        assert!((v - 7.0 / 3.0).abs() < 1e-14);
     }
 
     #[test]
-    fn log_grid_spans_and_rejects() {
-        let grid = log_grid(0.01, 100.0, 5).unwrap();
-        assert!((grid[0] - 0.01).abs() < 1e-15 && (grid[4] - 100.0).abs() < 1e-10);
-        assert!((grid[2] - 1.0).abs() < 1e-12);
-        assert!(log_grid(1.0, 0.5, 4).is_err());
-        assert!(log_grid(1.0, 2.0, 1).is_err());
+    fn settings_validate() {
+        assert!(L1Settings::default().validate().is_ok());
+        let bad = L1Settings {
+            resolution: 0.0,
+            ..L1Settings::default()
+        };
+        assert!(matches!(
+            bad.validate(),
+            Err(DesignError::InvalidSettings {
+                field: "resolution",
+                ..
+            })
+        ));
     }
 }
