@@ -14,7 +14,8 @@
 //! 3. **Structure** (PBH tests on the balanced data): every eigenvalue λ of A with Re λ ≥ 0
 //!    must be controllable, rank [A − λI, B] = n (stabilisability), and observable through Q,
 //!    rank [A − λI; Q^½] = n (detectability).
-//! 4. **Initial solution** from the matrix sign function of H̃ ([`crate::sign`]).
+//! 4. **Initial solution** from the matrix sign function of H̃ (module `sign`; the best of
+//!    three extractions of S from it, see [`CareDiagnostics::initial_solution`]).
 //! 5. **Newton–Kleinman refinement** with exact line search (P. Benner, R. Byers, "An exact
 //!    line search method for solving generalized continuous-time algebraic Riccati
 //!    equations", IEEE TAC 43(1), 1998): Aₖ = A − GSₖ, solve AₖᵀNₖ + NₖAₖ = −ℛ(Sₖ)
