@@ -123,7 +123,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
             )));
         }
     }
-    check_out_dir(&args.out)?;
+    crate::output::check_out_dir(&args.out, "report.md", "reproduce")?;
     let halves: Vec<Half> = match args.only {
         None => vec![Half::Paper, Half::Tuned],
         Some(Only::Paper) => vec![Half::Paper],
@@ -426,40 +426,6 @@ fn terminal_summary(
     out
 }
 
-/// Refuses, before running anything, an output path that cannot or should
-/// not be replaced.
-fn check_out_dir(out: &Path) -> anyhow::Result<()> {
-    if out.file_name().is_none() {
-        return Err(bad_input(format!(
-            "--out {}: must name a directory to create or replace",
-            out.display()
-        )));
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Ok(meta) => meta,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(bad_input(format!("--out {}: {e}", out.display()))),
-    };
-    if !meta.is_dir() {
-        return Err(bad_input(format!(
-            "--out {}: exists and is not a directory; not replacing it",
-            out.display()
-        )));
-    }
-    let empty = std::fs::read_dir(out)
-        .map_err(|e| bad_input(format!("--out {}: {e}", out.display())))?
-        .next()
-        .is_none();
-    if !empty && !out.join("report.md").is_file() {
-        return Err(bad_input(format!(
-            "--out {}: exists and does not look like reproduce output (no report.md); \
-             not replacing it",
-            out.display()
-        )));
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -496,16 +462,5 @@ mod tests {
         for i in 0..3 {
             assert!((k[i] * j[i] * v[i] - 1.0).abs() < 1e-12);
         }
-    }
-
-    #[test]
-    fn out_dir_that_is_not_a_report_is_refused() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("precious.txt"), b"x").unwrap();
-        let err = check_out_dir(dir.path()).unwrap_err();
-        assert_eq!(crate::exit::code_for(&err), crate::exit::EXIT_BAD_INPUT);
-        std::fs::write(dir.path().join("report.md"), b"x").unwrap();
-        assert!(check_out_dir(dir.path()).is_ok());
-        assert!(check_out_dir(&dir.path().join("new")).is_ok());
     }
 }

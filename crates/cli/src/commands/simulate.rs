@@ -2,14 +2,13 @@
 //! scenario and writes its time series, metrics, scenario and figures.
 
 use crate::atomic::write_dir_atomic;
-use crate::exit::bad_input;
 use crate::output::write_run_files;
 use crate::progress;
 use crate::report::{print, sig4, summary_table};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `hexadob simulate`.
 #[derive(Debug, Args)]
@@ -26,7 +25,7 @@ pub struct SimulateArgs {
 
 /// Runs `hexadob simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    check_out_dir(&args.out)?;
+    crate::output::check_out_dir(&args.out, "metrics.json", "simulate")?;
     let loaded = args.source.load()?;
     let mut sim = loaded.simulation()?;
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
@@ -57,38 +56,4 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         names.join(", "),
         output.samples.len(),
     ))
-}
-
-/// Refuses, before running anything, an output path that cannot or should
-/// not be replaced.
-fn check_out_dir(out: &Path) -> anyhow::Result<()> {
-    if out.file_name().is_none() {
-        return Err(bad_input(format!(
-            "--out {}: must name a directory to create or replace",
-            out.display()
-        )));
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Ok(meta) => meta,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(bad_input(format!("--out {}: {e}", out.display()))),
-    };
-    if !meta.is_dir() {
-        return Err(bad_input(format!(
-            "--out {}: exists and is not a directory; not replacing it",
-            out.display()
-        )));
-    }
-    let empty = std::fs::read_dir(out)
-        .map_err(|e| bad_input(format!("--out {}: {e}", out.display())))?
-        .next()
-        .is_none();
-    if !empty && !out.join("metrics.json").is_file() {
-        return Err(bad_input(format!(
-            "--out {}: exists and does not look like simulate output (no metrics.json); \
-             not replacing it",
-            out.display()
-        )));
-    }
-    Ok(())
 }
