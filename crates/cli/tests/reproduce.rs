@@ -20,6 +20,7 @@ const PAPER_BOUNDS_DEG: [f64; 3] = [2e-4, 5e-5, 2e-6];
 const ESTIMATE_TOLERANCE: f64 = 0.2;
 const IMPROVEMENT_FACTOR: f64 = 2.0;
 const ROTORS_INSIDE_MIN: f64 = 0.99;
+const PAYOFF_FACTOR: f64 = 10.0;
 
 const PAPER_RUNS: [&str; 7] = [
     "paper-case1-hover",
@@ -318,6 +319,20 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
                 _ => "does not hold",
             }
         }
+        ["case3-pays-off", mission] => {
+            match (
+                &run("case2", mission).metrics,
+                &run("case3", mission).metrics,
+            ) {
+                (Some(m2), Some(m3)) => holds(
+                    (0..3).all(|i| {
+                        axis(m2, i).ultimate_bound_deg
+                            >= PAYOFF_FACTOR * axis(m3, i).ultimate_bound_deg
+                    }) && 1.0 - m3.rotor_limit_fraction >= ROTORS_INSIDE_MIN,
+                ),
+                _ => "does not hold",
+            }
+        }
         ["rotors", case, mission] => match &run(case, mission).metrics {
             Some(m) => holds(1.0 - m.rotor_limit_fraction >= ROTORS_INSIDE_MIN),
             None => "does not hold",
@@ -499,7 +514,7 @@ fn check_report(out: &Path, names: &[&str], quick: bool) {
         }
         checked += 1;
     }
-    let expected_claims = if paper { 21 } else { 0 } + if tuned { 20 } else { 0 };
+    let expected_claims = if paper { 21 } else { 0 } + if tuned { 22 } else { 0 };
     assert_eq!(checked, expected_claims, "claims in report.md");
     assert_eq!(
         json_verdicts.len(),

@@ -51,6 +51,12 @@ pub const IMPROVEMENT_FACTOR: f64 = 2.0;
 /// of the controller steps.
 pub const ROTORS_INSIDE_MIN: f64 = 0.99;
 
+/// Tuned design: how much smaller Case 3's ultimate bound must be than Case
+/// 2's, on every axis, for the observer to "pay off for real" (the project's
+/// requirement for a design that would fly, with the rotors inside their
+/// limits at least [`ROTORS_INSIDE_MIN`] of the run).
+pub const PAYOFF_FACTOR: f64 = 10.0;
+
 /// Axis names, in the order φ, θ, ψ, as used in claim ids.
 pub const AXIS_IDS: [&str; 3] = ["phi", "theta", "psi"];
 /// Axis names for prose.
@@ -748,6 +754,89 @@ pub fn evaluate(half: Half, runs: &[RunFacts]) -> Vec<Claim> {
                 (_, Err(why)) => diverged(id, statement, criterion, why),
             },
         });
+    }
+
+    // Tuned design: the observer pays off for real.
+    if half == Half::Tuned {
+        for mission in Mission::BOTH {
+            let (n2, n3) = (preset_name(half, 2, mission), preset_name(half, 3, mission));
+            let id = format!("{h}.case3-pays-off.{}", mission.id());
+            let statement = format!(
+                "tuned design (the project's bar for a design that would fly): the observer pays off for real ({} mission)",
+                mission.words()
+            );
+            let criterion = format!(
+                "every axis: Case 2's ultimate bound ≥ {} × Case 3's, with Case 3's rotors inside their limits ≥ {} % of the steps",
+                num(PAYOFF_FACTOR),
+                num(100.0 * ROTORS_INSIDE_MIN)
+            );
+            claims.push(match (find(&n2), find(&n3)) {
+                (None, _) => not_evaluated(id, statement, criterion, &n2),
+                (_, None) => not_evaluated(id, statement, criterion, &n3),
+                (Some(r2), Some(r3)) => match (r2.metrics(), r3.metrics()) {
+                    (Ok((m2, _)), Ok((m3, _))) => {
+                        let (a2, a3) = (m2.axes.as_array(), m3.axes.as_array());
+                        let ratio: [f64; 3] = std::array::from_fn(|i| {
+                            a2[i].ultimate_bound_deg / a3[i].ultimate_bound_deg
+                        });
+                        let inside = 1.0 - m3.rotor_limit_fraction;
+                        let short: Vec<usize> =
+                            (0..3).filter(|&i| ratio[i] < PAYOFF_FACTOR || ratio[i].is_nan()).collect();
+                        let ok = short.is_empty() && inside >= ROTORS_INSIDE_MIN;
+                        let reason = if ok {
+                            String::new()
+                        } else {
+                            // Why, from the scenario: eq. 33 passes the attitude
+                            // noise σ to the input with gain g²/V^N, and the
+                            // residual of a disturbance at ω is |1 − G(jω)|.
+                            let s = &r3.scenario;
+                            let v = s.vehicle.v_diag();
+                            let g = s.controller.observer_bandwidth_rad_s;
+                            let sigma = s.sensors.attitude_noise_std_rad;
+                            let parts: Vec<String> = short
+                                .iter()
+                                .map(|&i| {
+                                    format!(
+                                        "{} {}× (g = {} rad/s: attitude noise {} rad reaches u as g²σ/V^N = {} rad²/s² rms)",
+                                        AXIS_WORDS[i],
+                                        num(ratio[i]),
+                                        num(g[i]),
+                                        num(sigma[i]),
+                                        num(g[i] * g[i] * sigma[i] / v[i])
+                                    )
+                                })
+                                .collect();
+                            let mut why = format!(
+                                "below {}× on {}; the Remark 10 sweep stopped raising g where sensor noise or rotor saturation took over (crates/sim/src/tuning.rs)",
+                                num(PAYOFF_FACTOR),
+                                parts.join("; ")
+                            );
+                            if inside < ROTORS_INSIDE_MIN {
+                                why.push_str(&format!(
+                                    "; rotors inside their limits only {} % of the steps",
+                                    num(100.0 * inside)
+                                ));
+                            }
+                            why
+                        };
+                        Claim {
+                            id,
+                            statement,
+                            criterion,
+                            measured: format!(
+                                "Case 2 / Case 3 bound: {}; Case 3 rotors inside {} % of the steps",
+                                per_axis(ratio, ""),
+                                num(100.0 * inside)
+                            ),
+                            verdict: verdict(ok),
+                            reason,
+                        }
+                    }
+                    (Err(why), _) => diverged(id, statement, criterion, why),
+                    (_, Err(why)) => diverged(id, statement, criterion, why),
+                },
+            });
+        }
     }
 
     // Tuned design: rotors inside their limits.
