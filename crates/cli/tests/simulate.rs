@@ -211,7 +211,7 @@ fn a_preset_runs_from_its_initial_attitude() {
     assert_ok(&out);
     let (_, rows) = read_csv(&tmp.path().join("case1/timeseries.csv"));
     assert_eq!(rows.len(), 30_000);
-    assert_eq!(rows[0][1], -1.0, "phi(0)");
+    assert!((rows[0][1] + 1.0).abs() < 1e-12, "phi(0) = {}", rows[0][1]);
     assert!(
         (rows[0][2] - 1.0).abs() < 1e-12,
         "theta(0) = {}",

@@ -31,11 +31,15 @@ pub enum Attitude<T: Real> {
         eta_rad: Vector3<T>,
     },
     /// Unit quaternion of the body-to-inertial rotation; converted to η by
-    /// [`euler_zyx_from_quaternion`].
+    /// [`EulerAngles::from_quaternion`].
     Quaternion {
         /// Body-to-inertial rotation.
         q_ib: UnitQuaternion<T>,
     },
+    /// Euler angles with the sines and cosines of φ and θ already evaluated,
+    /// e.g. by an estimator that holds the rotation matrix: the step then
+    /// evaluates no trigonometric function for W(η).
+    Resolved(EulerAngles<T>),
 }
 
 impl<T: Real> Attitude<T> {
@@ -44,33 +48,145 @@ impl<T: Real> Attitude<T> {
         match self {
             Attitude::Euler { eta_rad } => *eta_rad,
             Attitude::Quaternion { q_ib } => euler_zyx_from_quaternion(q_ib),
+            Attitude::Resolved(e) => e.eta_rad,
+        }
+    }
+
+    /// The Euler angles with the sines and cosines W(η) needs.
+    #[inline]
+    pub fn resolve(&self) -> EulerAngles<T> {
+        match self {
+            Attitude::Euler { eta_rad } => EulerAngles::from_angles(eta_rad),
+            Attitude::Quaternion { q_ib } => EulerAngles::from_quaternion(q_ib),
+            Attitude::Resolved(e) => *e,
         }
     }
 }
 
-/// Eq. 1 read backwards: z-y-x Euler angles (φ, θ, ψ) of a body-to-inertial
-/// rotation, θ in [−π/2, π/2].
+/// z-y-x Euler angles η = (φ, θ, ψ) (eq. 1) together with sin φ, cos φ,
+/// sin θ, cos θ, the four numbers W(η) and Ẇ are made of.
 ///
-/// Only the five entries of R that the extraction needs are formed from the
-/// quaternion components; asin's argument is clamped to [−1, 1] so rounding
-/// cannot produce NaN.
+/// Built from angles (two sin/cos pairs) or from a quaternion, where the
+/// sines and cosines come from the rotation matrix itself with no further
+/// trigonometric call: sin θ = −R₃₁, cos θ = √(R₃₂² + R₃₃²),
+/// sin φ = R₃₂/cos θ, cos φ = R₃₃/cos θ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerAngles<T: Real> {
+    /// η = (φ, θ, ψ), rad.
+    pub eta_rad: Vector3<T>,
+    /// sin φ.
+    pub sin_phi: T,
+    /// cos φ.
+    pub cos_phi: T,
+    /// sin θ.
+    pub sin_theta: T,
+    /// cos θ (≥ 0, since θ ∈ [−π/2, π/2] for angles read off a rotation).
+    pub cos_theta: T,
+}
+
+impl<T: Real> EulerAngles<T> {
+    /// From the angles η, rad.
+    #[inline]
+    pub fn from_angles(eta_rad: &Vector3<T>) -> Self {
+        let (sin_phi, cos_phi) = eta_rad[0].sin_cos();
+        let (sin_theta, cos_theta) = eta_rad[1].sin_cos();
+        Self {
+            eta_rad: *eta_rad,
+            sin_phi,
+            cos_phi,
+            sin_theta,
+            cos_theta,
+        }
+    }
+
+    /// Eq. 1 read backwards from a body-to-inertial unit quaternion: θ in
+    /// [−π/2, π/2], φ and ψ in (−π, π].
+    ///
+    /// Only the five entries of R that the extraction needs are formed; asin's
+    /// argument is clamped to [−1, 1] so rounding cannot produce NaN. At
+    /// cos θ = 0 (gimbal lock) φ is whatever atan2 returns and its sine and
+    /// cosine are taken from it.
+    #[inline]
+    pub fn from_quaternion(q_ib: &UnitQuaternion<T>) -> Self {
+        let one = T::one();
+        let two = T::lit(2.0);
+        let (w, x, y, z) = (q_ib.w, q_ib.i, q_ib.j, q_ib.k);
+        let r11 = one - two * (y * y + z * z);
+        let r21 = two * (x * y + w * z);
+        let r31 = two * (x * z - w * y);
+        let r32 = two * (y * z + w * x);
+        let r33 = one - two * (x * x + y * y);
+        let s = if r31 > one {
+            one
+        } else if r31 < -one {
+            -one
+        } else {
+            r31
+        };
+        let phi = r32.atan2(r33);
+        let eta_rad = Vector3::new(phi, -s.asin(), r21.atan2(r11));
+        let cos_theta = (r32 * r32 + r33 * r33).sqrt();
+        let (sin_phi, cos_phi) = if cos_theta > T::lit(1e-6) {
+            let inv = one / cos_theta;
+            (r32 * inv, r33 * inv)
+        } else {
+            phi.sin_cos()
+        };
+        Self {
+            eta_rad,
+            sin_phi,
+            cos_phi,
+            sin_theta: -s,
+            cos_theta: if cos_theta > one { one } else { cos_theta },
+        }
+    }
+
+    /// Whether every angle and trigonometric value is finite.
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.eta_rad.iter().all(|x| x.is_finite())
+            && self.sin_phi.is_finite()
+            && self.cos_phi.is_finite()
+            && self.sin_theta.is_finite()
+            && self.cos_theta.is_finite()
+    }
+
+    /// The Euler-rate matrix W(η) of η̇ = W(η)·Ω, with cos θ floored at
+    /// `cos_theta_min` (> 0) to stay finite near the singularity of Remark 5.
+    ///
+    /// Returns W and whether the floor was active (|θ| beyond the guard).
+    #[inline]
+    pub fn rate_matrix(&self, cos_theta_min: T) -> (Matrix3<T>, bool) {
+        let (sphi, cphi, stheta) = (self.sin_phi, self.cos_phi, self.sin_theta);
+        let guarded = !(self.cos_theta >= cos_theta_min);
+        let ctheta = if guarded {
+            cos_theta_min
+        } else {
+            self.cos_theta
+        };
+        // One division: 1/cos θ, then products.
+        let sec = T::one() / ctheta;
+        let ttheta = stheta * sec;
+        let zero = T::zero();
+        let w = Matrix3::new(
+            T::one(),
+            sphi * ttheta,
+            cphi * ttheta,
+            zero,
+            cphi,
+            -sphi,
+            zero,
+            sphi * sec,
+            cphi * sec,
+        );
+        (w, guarded)
+    }
+}
+
+/// Eq. 1 read backwards: z-y-x Euler angles (φ, θ, ψ) of a body-to-inertial
+/// rotation, θ in [−π/2, π/2] (see [`EulerAngles::from_quaternion`]).
 pub fn euler_zyx_from_quaternion<T: Real>(q_ib: &UnitQuaternion<T>) -> Vector3<T> {
-    let one = T::one();
-    let two = T::lit(2.0);
-    let (w, x, y, z) = (q_ib.w, q_ib.i, q_ib.j, q_ib.k);
-    let r11 = one - two * (y * y + z * z);
-    let r21 = two * (x * y + w * z);
-    let r31 = two * (x * z - w * y);
-    let r32 = two * (y * z + w * x);
-    let r33 = one - two * (x * x + y * y);
-    let s = if r31 > one {
-        one
-    } else if r31 < -one {
-        -one
-    } else {
-        r31
-    };
-    Vector3::new(r32.atan2(r33), -s.asin(), r21.atan2(r11))
+    EulerAngles::from_quaternion(q_ib).eta_rad
 }
 
 /// Body-to-inertial unit quaternion of z-y-x Euler angles (eq. 1):
@@ -81,30 +197,12 @@ pub fn quaternion_from_euler_zyx<T: Real>(eta_rad: &Vector3<T>) -> UnitQuaternio
 }
 
 /// The Euler-rate matrix W(η) of η̇ = W(η)·Ω, with cos θ floored at
-/// `cos_theta_min` (> 0) to stay finite near the singularity of Remark 5.
+/// `cos_theta_min` (> 0) to stay finite near the singularity of Remark 5
+/// (see [`EulerAngles::rate_matrix`]).
 ///
 /// Returns W and whether the floor was active (|θ| beyond the guard).
 pub fn euler_rate_matrix<T: Real>(eta_rad: &Vector3<T>, cos_theta_min: T) -> (Matrix3<T>, bool) {
-    let (sphi, cphi) = eta_rad[0].sin_cos();
-    let (stheta, ctheta_raw) = eta_rad[1].sin_cos();
-    let guarded = !(ctheta_raw >= cos_theta_min);
-    let ctheta = if guarded { cos_theta_min } else { ctheta_raw };
-    // One division: 1/cos θ, then products.
-    let sec = T::one() / ctheta;
-    let ttheta = stheta * sec;
-    let zero = T::zero();
-    let w = Matrix3::new(
-        T::one(),
-        sphi * ttheta,
-        cphi * ttheta,
-        zero,
-        cphi,
-        -sphi,
-        zero,
-        sphi * sec,
-        cphi * sec,
-    );
-    (w, guarded)
+    EulerAngles::from_angles(eta_rad).rate_matrix(cos_theta_min)
 }
 
 #[cfg(test)]
@@ -163,5 +261,34 @@ mod tests {
         assert!(w.iter().all(|x| x.is_finite()));
         let (_, nan_guarded) = euler_rate_matrix(&Vector3::new(0.0, f64::NAN, 0.0), 0.05);
         assert!(nan_guarded);
+    }
+
+    #[test]
+    fn trig_from_quaternion_matches_trig_of_the_angles() {
+        for eta in [
+            Vector3::new(0.3_f64, -0.7, 2.5),
+            Vector3::new(-2.9, 1.2, -0.4),
+            Vector3::new(0.0, 0.0, 0.0),
+        ] {
+            let q = quaternion_from_euler_zyx(&eta);
+            let e = EulerAngles::from_quaternion(&q);
+            let a = EulerAngles::from_angles(&e.eta_rad);
+            assert_relative_eq!(e.eta_rad, eta, epsilon = 1e-12);
+            for (x, y) in [
+                (e.sin_phi, a.sin_phi),
+                (e.cos_phi, a.cos_phi),
+                (e.sin_theta, a.sin_theta),
+                (e.cos_theta, a.cos_theta),
+            ] {
+                assert!((x - y).abs() < 1e-15, "{x} vs {y}");
+            }
+        }
+        // Gimbal lock: cos theta = 0 still gives a unit (sin, cos) pair for phi.
+        let q =
+            quaternion_from_euler_zyx(&Vector3::new(0.2_f64, core::f64::consts::FRAC_PI_2, 0.1));
+        let e = EulerAngles::from_quaternion(&q);
+        assert!(e.is_finite());
+        assert!((e.sin_phi.powi(2) + e.cos_phi.powi(2) - 1.0).abs() < 1e-12);
+        assert!(e.cos_theta.abs() < 1e-6);
     }
 }

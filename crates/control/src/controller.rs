@@ -367,11 +367,11 @@ impl<T: Real> AttitudeController<T> {
         reference: &Reference<T>,
         dt_s: T,
     ) -> Command<T> {
-        let eta = measurement.attitude.eta_rad();
+        let attitude = measurement.attitude.resolve();
         let omega = measurement.omega_b_rad_s;
         let dt_ok = dt_s.is_finite() && dt_s > T::zero();
         let input_ok =
-            eta.iter().chain(omega.iter()).all(|x| x.is_finite()) && reference.is_finite();
+            attitude.is_finite() && omega.iter().all(|x| x.is_finite()) && reference.is_finite();
         if !input_ok {
             let mut held = self.last;
             held.flags.invalid_input = true;
@@ -403,7 +403,7 @@ impl<T: Real> AttitudeController<T> {
         // 2. Error state (section 3).
         let (x, state_flags) =
             self.assembler
-                .assemble(&eta, &omega, &filtered.r_rad, &filtered.r_dot_rad_s);
+                .assemble(&attitude, &omega, &filtered.r_rad, &filtered.r_dot_rad_s);
         if !self.started {
             if self.settings.observer_start == ObserverStart::Bumpless {
                 self.observer.reset_bumpless(&x.x1, &x.x2);

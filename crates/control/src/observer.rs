@@ -24,6 +24,22 @@
 //! far as it really acts on the vehicle, and does not wind up (PAPER-NOTES).
 //! The states are stepped by one of the discretisations of Remark 8
 //! ([`Discretization`]).
+//!
+//! Eqs. 31–32 are linear with constant coefficients: per axis, with
+//! q = (q1, q2) and the held inputs v = (x1, u),
+//!
+//! ```text
+//! q̇ = A·q + B·v,   A = [[−g, 0], [1, −g]],   B = [[−g², V^N], [2g, 0]].
+//! ```
+//!
+//! A one-step method applied to such a system is a fixed linear map: RK4
+//! gives q⁺ = P(hA)·q + h·Q(hA)·B·v with P(M) = I + M + M²/2 + M³/6 + M⁴/24
+//! and Q(M) = I + M/2 + M²/6 + M³/24, Euler the same with P = I + M, Q = I.
+//! The observer forms P − I and Γ = h·Q(hA)·B in double precision once per
+//! step size and then steps q⁺ = q + (P − I)·q + Γ·v: seven multiply-adds per
+//! axis instead of four derivative evaluations, with the same result as the
+//! staged method up to rounding (tested). Adams–Bashforth keeps its staged
+//! form, because its map depends on the previous step size too.
 
 use crate::error::{check_positive, SettingsError};
 use crate::integrators::{Discretization, Integrator, OdeState};
@@ -72,6 +88,115 @@ impl<T: Real> OdeState<T> for ObserverState<T> {
     }
 }
 
+/// The one-step map q⁺ = q + (P − I)·q + Γ·(x1, u) of Euler or RK4 for one
+/// step size, per axis (see the module documentation). P − I is lower
+/// triangular because A is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StepMap<T: Real> {
+    /// The step size the map was formed for, s (negative: none yet).
+    h_s: T,
+    /// (P − I)₁₁.
+    d11: Vector3<T>,
+    /// (P − I)₂₁.
+    d21: Vector3<T>,
+    /// (P − I)₂₂.
+    d22: Vector3<T>,
+    /// Γ₁₁: x1 → q1.
+    gamma11: Vector3<T>,
+    /// Γ₁₂: u → q1.
+    gamma12: Vector3<T>,
+    /// Γ₂₁: x1 → q2.
+    gamma21: Vector3<T>,
+    /// Γ₂₂: u → q2.
+    gamma22: Vector3<T>,
+}
+
+impl<T: Real> StepMap<T> {
+    fn empty() -> Self {
+        let z = Vector3::zeros();
+        Self {
+            h_s: -T::one(),
+            d11: z,
+            d21: z,
+            d22: z,
+            gamma11: z,
+            gamma12: z,
+            gamma21: z,
+            gamma22: z,
+        }
+    }
+
+    /// Forms the map in f64 for step `h_s` (RK4 when `rk4`, else Euler).
+    fn new(settings: &ObserverSettings<T>, h_s: T, rk4: bool) -> Self {
+        type M2 = [[f64; 2]; 2];
+        fn mul(a: &M2, b: &M2) -> M2 {
+            let mut c = [[0.0; 2]; 2];
+            for (i, row) in c.iter_mut().enumerate() {
+                for (j, cij) in row.iter_mut().enumerate() {
+                    *cij = a[i][0] * b[0][j] + a[i][1] * b[1][j];
+                }
+            }
+            c
+        }
+        fn lin(terms: &[(f64, &M2)]) -> M2 {
+            let mut c = [[0.0; 2]; 2];
+            for (w, m) in terms {
+                for i in 0..2 {
+                    for j in 0..2 {
+                        c[i][j] += w * m[i][j];
+                    }
+                }
+            }
+            c
+        }
+        let h = h_s.to_f64();
+        let mut map = Self::empty();
+        map.h_s = h_s;
+        for axis in 0..3 {
+            let g = settings.g_obs_rad_s[axis].to_f64();
+            let v = settings.v_nominal[axis].to_f64();
+            let m1: M2 = [[-g * h, 0.0], [h, -g * h]];
+            let eye: M2 = [[1.0, 0.0], [0.0, 1.0]];
+            let (p_minus_i, q) = if rk4 {
+                let m2 = mul(&m1, &m1);
+                let m3 = mul(&m2, &m1);
+                let m4 = mul(&m3, &m1);
+                (
+                    lin(&[(1.0, &m1), (0.5, &m2), (1.0 / 6.0, &m3), (1.0 / 24.0, &m4)]),
+                    lin(&[(1.0, &eye), (0.5, &m1), (1.0 / 6.0, &m2), (1.0 / 24.0, &m3)]),
+                )
+            } else {
+                (m1, eye)
+            };
+            let b: M2 = [[-g * g, v], [2.0 * g, 0.0]];
+            let gamma = mul(&q, &b);
+            map.d11[axis] = T::lit(p_minus_i[0][0]);
+            map.d21[axis] = T::lit(p_minus_i[1][0]);
+            map.d22[axis] = T::lit(p_minus_i[1][1]);
+            map.gamma11[axis] = T::lit(h * gamma[0][0]);
+            map.gamma12[axis] = T::lit(h * gamma[0][1]);
+            map.gamma21[axis] = T::lit(h * gamma[1][0]);
+            map.gamma22[axis] = T::lit(h * gamma[1][1]);
+        }
+        map
+    }
+
+    #[inline]
+    fn apply(&self, s: &ObserverState<T>, x1: &Vector3<T>, u: &Vector3<T>) -> ObserverState<T> {
+        let mut next = *s;
+        for i in 0..3 {
+            let (q1, q2) = (s.q1[i], s.q2[i]);
+            next.q1[i] = q1 + (self.d11[i] * q1 + self.gamma11[i] * x1[i] + self.gamma12[i] * u[i]);
+            next.q2[i] = q2
+                + (self.d21[i] * q1
+                    + self.d22[i] * q2
+                    + self.gamma21[i] * x1[i]
+                    + self.gamma22[i] * u[i]);
+        }
+        next
+    }
+}
+
 /// The disturbance observer of eqs. 31–34, with its discretisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DisturbanceObserver<T: Real> {
@@ -81,7 +206,10 @@ pub struct DisturbanceObserver<T: Real> {
     /// g²/V^N per axis: the magnitude of λ·(V^N)⁻¹.
     g_sq_over_v: Vector3<T>,
     state: ObserverState<T>,
+    /// Staged integrator (Adams–Bashforth).
     integrator: Integrator<T, ObserverState<T>>,
+    /// Cached one-step map (Euler, RK4).
+    map: StepMap<T>,
 }
 
 impl<T: Real> DisturbanceObserver<T> {
@@ -98,6 +226,7 @@ impl<T: Real> DisturbanceObserver<T> {
                 q2: Vector3::zeros(),
             },
             integrator: Integrator::new(settings.discretization),
+            map: StepMap::empty(),
         })
     }
 
@@ -171,10 +300,21 @@ impl<T: Real> DisturbanceObserver<T> {
     /// `u_applied` held (eqs. 31–32, stepped as [`ObserverSettings::discretization`]).
     #[inline]
     pub fn update(&mut self, x1: &Vector3<T>, u_applied: &Vector3<T>, h_s: T) {
-        let mut integrator = self.integrator;
-        let next = integrator.step(&self.state, h_s, |s| self.derivative(s, x1, u_applied));
-        self.integrator = integrator;
-        self.state = next;
+        let rk4 = match self.settings.discretization {
+            Discretization::AdamsBashforth2 => {
+                let mut integrator = self.integrator;
+                let next = integrator.step(&self.state, h_s, |s| self.derivative(s, x1, u_applied));
+                self.integrator = integrator;
+                self.state = next;
+                return;
+            }
+            Discretization::RungeKutta4 => true,
+            Discretization::Euler => false,
+        };
+        if h_s != self.map.h_s {
+            self.map = StepMap::new(&self.settings, h_s, rk4);
+        }
+        self.state = self.map.apply(&self.state, x1, u_applied);
     }
 }
 
@@ -242,5 +382,37 @@ mod tests {
         })
         .unwrap_err();
         assert_eq!((e.field, e.index), ("observer.v_nominal", Some(2)));
+    }
+
+    #[test]
+    fn one_step_map_equals_the_staged_method() {
+        // The cached linear map must reproduce the staged Euler and RK4 steps
+        // (same held inputs, same h), up to rounding.
+        for method in [Discretization::Euler, Discretization::RungeKutta4] {
+            let settings = ObserverSettings {
+                g_obs_rad_s: Vector3::new(1.0, 2.0, 40.0),
+                v_nominal: Vector3::new(2.2e-6, 2.2e-6, 6.1e-9),
+                discretization: method,
+                enabled: true,
+            };
+            let mut obs = DisturbanceObserver::new(settings).unwrap();
+            let mut staged = Integrator::<f64, ObserverState<f64>>::new(method);
+            let mut reference = *obs.state();
+            for k in 0..500 {
+                let t = f64::from(k) * 1e-3;
+                let h = if k < 250 { 1e-3 } else { 2.5e-3 };
+                let x1 = Vector3::new(0.1 * t.sin(), -0.05 * t.cos(), 0.02 * t);
+                let u = Vector3::new(4e4 * t.cos(), -3e4, 1e6 * t.sin());
+                obs.update(&x1, &u, h);
+                reference = staged.step(&reference, h, |s| obs.derivative(s, &x1, &u));
+                let scale = reference.q1.norm() + reference.q2.norm();
+                let diff =
+                    (obs.state().q1 - reference.q1).norm() + (obs.state().q2 - reference.q2).norm();
+                assert!(
+                    diff <= 1e-13 * scale,
+                    "{method:?} step {k}: {diff} vs {scale}"
+                );
+            }
+        }
     }
 }

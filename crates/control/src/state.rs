@@ -11,7 +11,7 @@
 //! These are the states of eq. 17, ẋ = A·x + B·(u + Δ), on which the LQR law
 //! (eq. 22) acts.
 
-use crate::attitude::euler_rate_matrix;
+use crate::attitude::EulerAngles;
 use crate::error::{check_positive, SettingsError};
 use crate::Real;
 use nalgebra::{SVector, Vector3};
@@ -99,16 +99,18 @@ impl<T: Real> ErrorStateAssembler<T> {
         self.x3
     }
 
-    /// Builds x from η, Ω and (r, ṙ) without changing the integral.
+    /// Builds x from η (with its sines and cosines), Ω and (r, ṙ) without
+    /// changing the integral.
+    #[inline]
     pub fn assemble(
         &self,
-        eta_rad: &Vector3<T>,
+        attitude: &EulerAngles<T>,
         omega_b_rad_s: &Vector3<T>,
         r_rad: &Vector3<T>,
         r_dot_rad_s: &Vector3<T>,
     ) -> (ErrorState<T>, StateFlags) {
-        let (w, near_singularity) = euler_rate_matrix(eta_rad, self.cos_theta_min);
-        let x1 = eta_rad - r_rad;
+        let (w, near_singularity) = attitude.rate_matrix(self.cos_theta_min);
+        let x1 = attitude.eta_rad - r_rad;
         let x2 = w * omega_b_rad_s - r_dot_rad_s;
         let integral_clamped = self
             .x3
@@ -155,7 +157,7 @@ mod tests {
         let omega = Vector3::new(0.5, 0.2, -0.1);
         let r = Vector3::new(0.05, 0.01, 0.0);
         let r_dot = Vector3::new(0.1, 0.0, 0.0);
-        let (x, flags) = asm.assemble(&eta, &omega, &r, &r_dot);
+        let (x, flags) = asm.assemble(&EulerAngles::from_angles(&eta), &omega, &r, &r_dot);
         assert_eq!(x.x1, eta - r);
         // theta = 0: W = [[1,0,0],[0,c,-s],[0,s,c]] with phi = 0.1
         let (s, c) = 0.1_f64.sin_cos();
@@ -176,7 +178,11 @@ mod tests {
         assert_eq!(asm.integral()[0], 0.1);
         assert!((asm.integral()[1] + 0.5).abs() < 1e-12);
         let z = Vector3::zeros();
-        assert!(asm.assemble(&z, &z, &z, &z).1.integral_clamped);
+        assert!(
+            asm.assemble(&EulerAngles::from_angles(&z), &z, &z, &z)
+                .1
+                .integral_clamped
+        );
     }
 
     #[test]

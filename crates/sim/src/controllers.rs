@@ -9,6 +9,7 @@
 
 use crate::error::SimError;
 use crate::scenario::{ActuatorModel, ControllerKind, ObserverStartName, Precision, Scenario};
+use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{
     Attitude, AttitudeController, ControllerSettings, FeedbackLaw, Measurement, MixerLimits,
     ObserverSettings, ObserverStart, PidGains, Real, Reference, RotorGeometry,
@@ -151,18 +152,23 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
     }
 }
 
+#[inline(always)]
 fn step_generic<T: Real>(
     c: &mut AttitudeController<T>,
-    eta: &Vector3<f64>,
+    attitude: &EulerAngles<f64>,
     omega: &Vector3<f64>,
     p: &Vector3<f64>,
     u_t: f64,
     h: f64,
 ) -> StepOutput {
     let m = Measurement {
-        attitude: Attitude::Euler {
-            eta_rad: eta.map(T::lit),
-        },
+        attitude: Attitude::Resolved(EulerAngles {
+            eta_rad: attitude.eta_rad.map(T::lit),
+            sin_phi: T::lit(attitude.sin_phi),
+            cos_phi: T::lit(attitude.cos_phi),
+            sin_theta: T::lit(attitude.sin_theta),
+            cos_theta: T::lit(attitude.cos_theta),
+        }),
         omega_b_rad_s: omega.map(T::lit),
     };
     let cmd = c.step(&m, &Reference::hold(p.map(T::lit), T::lit(u_t)), T::lit(h));
@@ -200,19 +206,20 @@ impl FlightController {
         })
     }
 
-    /// One controller step with measured η, Ω, setpoint p (rad) and collective u_T.
+    /// One controller step with the measured attitude (η with its sines and
+    /// cosines), Ω, setpoint p (rad) and collective u_T.
     #[inline]
     pub fn step(
         &mut self,
-        eta: &Vector3<f64>,
+        attitude: &EulerAngles<f64>,
         omega: &Vector3<f64>,
         p: &Vector3<f64>,
         u_t: f64,
         h: f64,
     ) -> StepOutput {
         match self {
-            Self::F64(c) => step_generic(c, eta, omega, p, u_t, h),
-            Self::F32(c) => step_generic(c, eta, omega, p, u_t, h),
+            Self::F64(c) => step_generic(c, attitude, omega, p, u_t, h),
+            Self::F32(c) => step_generic(c, attitude, omega, p, u_t, h),
         }
     }
 }

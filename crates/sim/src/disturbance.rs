@@ -589,45 +589,56 @@ impl Disturbance {
     }
 
     /// Precomputes what [`Disturbance::fill_stages`] needs to evaluate w at
-    /// the `count` equally spaced times t_k + m·`dt_grid_s`, m = 0..count
-    /// (the RK4 stage times of one controller step).
-    pub fn stage_sampler(&self, dt_grid_s: f64, count: usize) -> StageSampler {
-        let mut offsets = Vec::new();
+    /// the `count` equally spaced times t_k + m·`dt_grid_s`, m = 0..count, of
+    /// controller steps t_k = k·`step_s` (the RK4 stage times of one step).
+    pub fn stage_sampler(&self, step_s: f64, dt_grid_s: f64, count: usize) -> StageSampler {
+        let mut sines = Vec::new();
         for c in &self.components {
             if let Component::Sine(s) = c {
-                for m in 0..count {
-                    let dt = m as f64 * dt_grid_s;
-                    let mut sin_m = Vector3::zeros();
-                    let mut cos_m = Vector3::zeros();
-                    for j in 0..3 {
-                        let (sn, cs) = (s.frequency_rad_s[j] * dt).sin_cos();
-                        sin_m[j] = sn;
-                        cos_m[j] = cs;
+                let rotation = |dt: f64| {
+                    let mut r = [(0.0, 1.0); 3];
+                    for (j, rj) in r.iter_mut().enumerate() {
+                        *rj = (s.frequency_rad_s[j] * dt).sin_cos();
                     }
-                    offsets.push((sin_m, cos_m));
-                }
+                    r
+                };
+                sines.push(SinePhasor {
+                    spec: *s,
+                    offsets: (0..count).map(|m| rotation(m as f64 * dt_grid_s)).collect(),
+                    step: rotation(step_s),
+                    at: [(0.0, 1.0); 3],
+                });
             }
         }
         StageSampler {
+            step_s,
             dt_grid_s,
             count,
-            offsets,
+            only_sines: self
+                .components
+                .iter()
+                .all(|c| matches!(c, Component::Sine(_))),
+            sines,
+            at_step: None,
         }
     }
 
-    /// Fills `out[m]` with w(t_k + m·dt_grid) for m = 0..count, as
-    /// [`Disturbance::value`] would, but with one sin/cos pair per sine and
-    /// axis at t_k and the angle-addition formula for the later stages
-    /// (sin(a + b) = sin a·cos b + cos a·sin b), instead of one sin per stage.
-    pub fn fill_stages(&self, sampler: &StageSampler, t_k_s: f64, out: &mut [Vector3<f64>]) {
+    /// Fills `out[m]` with w(t_k + m·dt_grid) for m = 0..count at step `k`
+    /// (t_k = k·step_s), as [`Disturbance::value`] would up to rounding.
+    ///
+    /// Sines are evaluated from their phasor (sin, cos)(ω·t_k + φ) by angle
+    /// addition, sin(a + b) = sin a·cos b + cos a·sin b, with the offsets of
+    /// the stages. When `k` follows the previous call's step the phasor is
+    /// rotated by ω·step_s instead of being evaluated afresh; it is evaluated
+    /// exactly every [`StageSampler::RESYNC_STEPS`] steps and whenever `k`
+    /// jumps, so rounding cannot accumulate (the drift stays below about
+    /// 10⁻¹³ of the amplitude).
+    pub fn fill_stages(&self, sampler: &mut StageSampler, k: u64, out: &mut [Vector3<f64>]) {
         let n = sampler.count.min(out.len());
-        let only_sines = self
-            .components
-            .iter()
-            .all(|c| matches!(c, Component::Sine(_)));
+        let t_k_s = k as f64 * sampler.step_s;
         for (m, o) in out.iter_mut().enumerate().take(n) {
             *o = Vector3::zeros();
-            if only_sines {
+            if sampler.only_sines {
                 continue;
             }
             let t = t_k_s + m as f64 * sampler.dt_grid_s;
@@ -637,32 +648,62 @@ impl Disturbance {
                 }
             }
         }
-        let mut sine_index = 0;
-        for c in &self.components {
-            if let Component::Sine(s) = c {
-                for j in 0..3 {
-                    let (sk, ck) = (s.frequency_rad_s[j] * t_k_s + s.phase_rad[j]).sin_cos();
-                    for (m, o) in out.iter_mut().enumerate().take(n) {
-                        let (sin_m, cos_m) = &sampler.offsets[sine_index * sampler.count + m];
-                        o[j] += s.amplitude[j] * (sk * cos_m[j] + ck * sin_m[j]);
-                    }
+        let rotate = sampler.at_step.is_some_and(|prev| prev + 1 == k)
+            && k % StageSampler::RESYNC_STEPS != 0;
+        sampler.at_step = Some(k);
+        for sine in &mut sampler.sines {
+            for j in 0..3 {
+                let (sk, ck) = if rotate {
+                    let (s0, c0) = sine.at[j];
+                    let (sr, cr) = sine.step[j];
+                    (s0 * cr + c0 * sr, c0 * cr - s0 * sr)
+                } else {
+                    (sine.spec.frequency_rad_s[j] * t_k_s + sine.spec.phase_rad[j]).sin_cos()
+                };
+                sine.at[j] = (sk, ck);
+                let a = sine.spec.amplitude[j];
+                for (o, offset) in out.iter_mut().zip(&sine.offsets).take(n) {
+                    let (sin_m, cos_m) = offset[j];
+                    o[j] += a * (sk * cos_m + ck * sin_m);
                 }
-                sine_index += 1;
             }
         }
     }
 }
 
-/// Precomputed offsets for [`Disturbance::fill_stages`].
+/// One sine component's phasor for [`Disturbance::fill_stages`].
+#[derive(Debug, Clone, PartialEq)]
+struct SinePhasor {
+    spec: SineSpec,
+    /// (sin, cos)(ω·m·Δ) per stage m and axis.
+    offsets: Vec<[(f64, f64); 3]>,
+    /// (sin, cos)(ω·step) per axis.
+    step: [(f64, f64); 3],
+    /// (sin, cos)(ω·t_k + φ) per axis at the last step filled.
+    at: [(f64, f64); 3],
+}
+
+/// State of [`Disturbance::fill_stages`]: stage offsets and sine phasors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StageSampler {
+    step_s: f64,
     dt_grid_s: f64,
     count: usize,
-    /// (sin ωmΔ, cos ωmΔ) per sine component and stage m, component-major.
-    offsets: Vec<(Vector3<f64>, Vector3<f64>)>,
+    only_sines: bool,
+    sines: Vec<SinePhasor>,
+    /// The step the phasors belong to; `None` before the first call.
+    at_step: Option<u64>,
 }
 
 impl StageSampler {
+    /// Steps between exact re-evaluations of the sine phasors.
+    pub const RESYNC_STEPS: u64 = 1024;
+
+    /// The controller period, s.
+    pub fn step_s(&self) -> f64 {
+        self.step_s
+    }
+
     /// The grid spacing, s.
     pub fn dt_grid_s(&self) -> f64 {
         self.dt_grid_s

@@ -16,6 +16,7 @@
 //! |θ| = π/2 (Remark 5); [`euler_rates`] and [`euler_accelerations`] return
 //! non-finite values there.
 
+use hexadob_control::attitude::EulerAngles;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Attitude and angular velocity of the rigid body.
@@ -39,6 +40,12 @@ impl AttitudeState {
     /// The z-y-x Euler angles (φ, θ, ψ) of the attitude, rad (eq. 1).
     pub fn euler_zyx_rad(&self) -> Vector3<f64> {
         euler_zyx_rad(&self.q_ib)
+    }
+
+    /// The Euler angles of the attitude with their sines and cosines (eq. 1).
+    #[inline]
+    pub fn euler_angles(&self) -> EulerAngles<f64> {
+        EulerAngles::from_quaternion(&self.q_ib)
     }
 }
 
@@ -85,14 +92,10 @@ pub fn kinetic_energy_j(inertia_diag_kg_m2: &Vector3<f64>, omega_b_rad_s: &Vecto
 /// Eq. 1 read backwards: z-y-x Euler angles (φ, θ, ψ), rad, of R = Rz(ψ)·Ry(θ)·Rx(φ).
 ///
 /// θ = −asin(R31) (R31 clamped to [−1, 1]), φ = atan2(R32, R33), ψ = atan2(R21, R11);
-/// φ, ψ ∈ (−π, π], θ ∈ [−π/2, π/2].
+/// φ, ψ ∈ (−π, π], θ ∈ [−π/2, π/2]. The same extraction as the flight code's
+/// [`EulerAngles::from_quaternion`].
 pub fn euler_zyx_rad(q_ib: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let r = q_ib.to_rotation_matrix();
-    let r = r.matrix();
-    let theta = -r[(2, 0)].clamp(-1.0, 1.0).asin();
-    let phi = r[(2, 1)].atan2(r[(2, 2)]);
-    let psi = r[(1, 0)].atan2(r[(0, 0)]);
-    Vector3::new(phi, theta, psi)
+    EulerAngles::from_quaternion(q_ib).eta_rad
 }
 
 /// Eq. 1: the attitude R = Rz(ψ)·Ry(θ)·Rx(φ) for z-y-x Euler angles (φ, θ, ψ), rad.
@@ -127,42 +130,72 @@ pub fn euler_accelerations(
     omega_b_rad_s: &Vector3<f64>,
     omega_dot_b_rad_s2: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let w = euler_rate_matrix(eta_rad);
-    let eta_dot = w * omega_b_rad_s;
-    let (sp, cp) = eta_rad.x.sin_cos();
-    let (st, ct) = eta_rad.y.sin_cos();
-    let tt = st / ct;
-    let sec = 1.0 / ct;
-    #[rustfmt::skip]
-    let dw_dphi = Matrix3::new(
-        0.0, cp * tt, -sp * tt,
-        0.0, -sp, -cp,
-        0.0, cp * sec, -sp * sec,
-    );
-    #[rustfmt::skip]
-    let dw_dtheta = Matrix3::new(
-        0.0, sp * sec * sec, cp * sec * sec,
-        0.0, 0.0, 0.0,
-        0.0, sp * tt * sec, cp * tt * sec,
-    );
-    let w_dot = dw_dphi * eta_dot.x + dw_dtheta * eta_dot.y;
-    w * omega_dot_b_rad_s2 + w_dot * omega_b_rad_s
+    euler_accelerations_at(
+        &EulerAngles::from_angles(eta_rad),
+        omega_b_rad_s,
+        omega_dot_b_rad_s2,
+    )
+}
+
+/// [`euler_accelerations`] at an attitude whose sines and cosines are known.
+///
+/// Written out with a = cφ·Ω_y − sφ·Ω_z and b = sφ·Ω_y + cφ·Ω_z (and a′, b′
+/// the same of Ω̇): η̇ = (Ω_x + tθ·b, a, b/cθ), W·Ω̇ = (Ω̇_x + tθ·b′, a′, b′/cθ),
+/// ∂W/∂φ·Ω = (tθ·a, −b, a/cθ), ∂W/∂θ·Ω = (b/cθ², 0, tθ·b/cθ).
+#[inline]
+pub fn euler_accelerations_at(
+    attitude: &EulerAngles<f64>,
+    omega_b_rad_s: &Vector3<f64>,
+    omega_dot_b_rad_s2: &Vector3<f64>,
+) -> Vector3<f64> {
+    let (sp, cp) = (attitude.sin_phi, attitude.cos_phi);
+    let sec = 1.0 / attitude.cos_theta;
+    let tt = attitude.sin_theta * sec;
+    let (w, wd) = (omega_b_rad_s, omega_dot_b_rad_s2);
+    let a = cp * w[1] - sp * w[2];
+    let b = sp * w[1] + cp * w[2];
+    let ad = cp * wd[1] - sp * wd[2];
+    let bd = sp * wd[1] + cp * wd[2];
+    let phi_dot = w[0] + tt * b;
+    let theta_dot = a;
+    Vector3::new(
+        wd[0] + tt * bd + phi_dot * (tt * a) + theta_dot * (b * sec * sec),
+        ad - phi_dot * b,
+        bd * sec + phi_dot * (a * sec) + theta_dot * (tt * b * sec),
+    )
 }
 
 /// The rigid body: principal inertia and state, integrated by fixed-step RK4.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant {
     /// Principal moments (J_xx, J_yy, J_zz), kg·m² (eq. 4).
-    pub inertia_kg_m2: Vector3<f64>,
+    inertia_kg_m2: Vector3<f64>,
+    /// 1/J per axis, 1/(kg·m²).
+    inv_inertia: Vector3<f64>,
     /// Current attitude and angular velocity.
     pub state: AttitudeState,
 }
 
-/// Time derivative of the 7-dimensional (q, Ω) state.
+/// The 7-dimensional (q, Ω) state or its time derivative, as plain numbers
+/// (q = (w, i, j, k)).
 #[derive(Debug, Clone, Copy)]
-struct Derivative {
-    q_dot: Quaternion<f64>,
-    omega_dot_b_rad_s2: Vector3<f64>,
+struct Flat {
+    q: [f64; 4],
+    omega: [f64; 3],
+}
+
+impl Flat {
+    #[inline(always)]
+    fn axpy(&self, h: f64, d: &Flat) -> Flat {
+        let mut out = *self;
+        for i in 0..4 {
+            out.q[i] += h * d.q[i];
+        }
+        for i in 0..3 {
+            out.omega[i] += h * d.omega[i];
+        }
+        out
+    }
 }
 
 impl Plant {
@@ -170,8 +203,14 @@ impl Plant {
     pub fn new(inertia_kg_m2: Vector3<f64>, state: AttitudeState) -> Self {
         Self {
             inertia_kg_m2,
+            inv_inertia: inertia_kg_m2.map(|j| 1.0 / j),
             state,
         }
+    }
+
+    /// Principal moments (J_xx, J_yy, J_zz), kg·m².
+    pub fn inertia_kg_m2(&self) -> &Vector3<f64> {
+        &self.inertia_kg_m2
     }
 
     /// Eq. 4 at the current state for body torque `tau_b_nm`: Ω̇, rad/s².
@@ -189,6 +228,30 @@ impl Plant {
         kinetic_energy_j(&self.inertia_kg_m2, &self.state.omega_b_rad_s)
     }
 
+    /// Eqs. 2 and 4 at the state `x` under torque `tau`: q̇ = ½·q ⊗ (0, Ω),
+    /// Ω̇ = J⁻¹(τ − Ω × J·Ω), written out.
+    #[inline(always)]
+    fn derivative(&self, x: &Flat, tau: &Vector3<f64>) -> Flat {
+        let [w, a, b, c] = x.q;
+        let [p, q, r] = x.omega;
+        let (hp, hq, hr) = (0.5 * p, 0.5 * q, 0.5 * r);
+        let j = &self.inertia_kg_m2;
+        let (jp, jq, jr) = (j[0] * p, j[1] * q, j[2] * r);
+        Flat {
+            q: [
+                -(a * hp + b * hq + c * hr),
+                w * hp + (b * hr - c * hq),
+                w * hq + (c * hp - a * hr),
+                w * hr + (a * hq - b * hp),
+            ],
+            omega: [
+                (tau[0] - (q * jr - r * jq)) * self.inv_inertia[0],
+                (tau[1] - (r * jp - p * jr)) * self.inv_inertia[1],
+                (tau[2] - (p * jq - q * jp)) * self.inv_inertia[2],
+            ],
+        }
+    }
+
     /// One classic fixed-step fourth-order Runge–Kutta step of length `dt_s`
     /// from time `t_s` on the 7-dimensional (q, Ω) state of eqs. 2 and 4.
     ///
@@ -197,51 +260,69 @@ impl Plant {
     /// quaternion normalised for the call), so time-varying disturbances and
     /// motor lag enter at the right instants. The quaternion is renormalised
     /// after the step.
+    #[inline]
     pub fn step_rk4(
         &mut self,
         t_s: f64,
         dt_s: f64,
         mut torque: impl FnMut(f64, &AttitudeState) -> Vector3<f64>,
     ) {
-        let h = dt_s;
-        let q0 = *self.state.q_ib.quaternion();
-        let w0 = self.state.omega_b_rad_s;
-        let mut f = |t: f64, q: &Quaternion<f64>, w: &Vector3<f64>| -> Derivative {
-            let stage = AttitudeState {
-                q_ib: UnitQuaternion::new_normalize(*q),
-                omega_b_rad_s: *w,
+        let times = [t_s, t_s + 0.5 * dt_s, t_s + 0.5 * dt_s, t_s + dt_s];
+        self.rk4_core(dt_s, |stage, x| {
+            let state = AttitudeState {
+                q_ib: UnitQuaternion::new_normalize(Quaternion::new(
+                    x.q[0], x.q[1], x.q[2], x.q[3],
+                )),
+                omega_b_rad_s: Vector3::new(x.omega[0], x.omega[1], x.omega[2]),
             };
-            let tau = torque(t, &stage);
-            Derivative {
-                q_dot: quaternion_derivative(q, w),
-                omega_dot_b_rad_s2: angular_acceleration_b(&self.inertia_kg_m2, w, &tau),
-            }
+            torque(times[stage], &state)
+        });
+    }
+
+    /// [`Plant::step_rk4`] for a torque that depends on time only (actuator
+    /// commands, motor lag, w(t)), given at the stage times t, t + h/2 and
+    /// t + h as `tau_b_nm` (N·m). The same step, without a call per stage.
+    #[inline]
+    pub fn step_rk4_timed(&mut self, dt_s: f64, tau_b_nm: &[Vector3<f64>; 3]) {
+        const TIME_OF_STAGE: [usize; 4] = [0, 1, 1, 2];
+        self.rk4_core(dt_s, |stage, _| tau_b_nm[TIME_OF_STAGE[stage]]);
+    }
+
+    /// Classic RK4 on (q, Ω); `torque(stage, x)` for stages 0..4.
+    #[inline(always)]
+    fn rk4_core(&mut self, h: f64, mut torque: impl FnMut(usize, &Flat) -> Vector3<f64>) {
+        let half = 0.5 * h;
+        let q0 = self.state.q_ib.quaternion().coords;
+        let w0 = self.state.omega_b_rad_s;
+        let x0 = Flat {
+            q: [q0[3], q0[0], q0[1], q0[2]],
+            omega: [w0[0], w0[1], w0[2]],
         };
-        let k1 = f(t_s, &q0, &w0);
-        let k2 = f(
-            t_s + 0.5 * h,
-            &(q0 + k1.q_dot * (0.5 * h)),
-            &(w0 + k1.omega_dot_b_rad_s2 * (0.5 * h)),
-        );
-        let k3 = f(
-            t_s + 0.5 * h,
-            &(q0 + k2.q_dot * (0.5 * h)),
-            &(w0 + k2.omega_dot_b_rad_s2 * (0.5 * h)),
-        );
-        let k4 = f(
-            t_s + h,
-            &(q0 + k3.q_dot * h),
-            &(w0 + k3.omega_dot_b_rad_s2 * h),
-        );
-        let q1 = q0 + (k1.q_dot + (k2.q_dot + k3.q_dot) * 2.0 + k4.q_dot) * (h / 6.0);
-        let w1 = w0
-            + (k1.omega_dot_b_rad_s2
-                + (k2.omega_dot_b_rad_s2 + k3.omega_dot_b_rad_s2) * 2.0
-                + k4.omega_dot_b_rad_s2)
-                * (h / 6.0);
+        let k1 = self.derivative(&x0, &torque(0, &x0));
+        let x = x0.axpy(half, &k1);
+        let k2 = self.derivative(&x, &torque(1, &x));
+        let x = x0.axpy(half, &k2);
+        let k3 = self.derivative(&x, &torque(2, &x));
+        let x = x0.axpy(h, &k3);
+        let k4 = self.derivative(&x, &torque(3, &x));
+        let sixth = h / 6.0;
+        let mut x1 = x0;
+        for i in 0..4 {
+            x1.q[i] += sixth * (k1.q[i] + 2.0 * (k2.q[i] + k3.q[i]) + k4.q[i]);
+        }
+        for i in 0..3 {
+            x1.omega[i] += sixth * (k1.omega[i] + 2.0 * (k2.omega[i] + k3.omega[i]) + k4.omega[i]);
+        }
+        let [w, a, b, c] = x1.q;
+        let inv_norm = 1.0 / (w * w + a * a + b * b + c * c).sqrt();
         self.state = AttitudeState {
-            q_ib: UnitQuaternion::new_normalize(q1),
-            omega_b_rad_s: w1,
+            q_ib: UnitQuaternion::new_unchecked(Quaternion::new(
+                w * inv_norm,
+                a * inv_norm,
+                b * inv_norm,
+                c * inv_norm,
+            )),
+            omega_b_rad_s: Vector3::new(x1.omega[0], x1.omega[1], x1.omega[2]),
         };
     }
 }

@@ -24,11 +24,12 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
-use crate::plant::{angular_acceleration_b, euler_accelerations, AttitudeState, Plant};
+use crate::plant::{angular_acceleration_b, euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
 use crate::scenario::{ActuatorModel, Scenario};
 use crate::sensors::Sensors;
 use crate::vehicle::VehicleParams;
+use hexadob_control::attitude::EulerAngles;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::time::Instant;
 
@@ -142,8 +143,8 @@ pub struct Simulation {
     j_true: Vector3<f64>,
     /// J∘V of the true vehicle: torque per unit of u, N·m per rad²/s².
     jv_true: Vector3<f64>,
-    /// V^N, the controller's model.
-    v_nominal: Vector3<f64>,
+    /// 1/V^N per axis (V^N is the controller's model).
+    inv_v_nominal: Vector3<f64>,
     /// s, the input-gain scale.
     gain_scale: Vector3<f64>,
     /// Collective u_T for hover: m·g/b of the nominal vehicle.
@@ -185,7 +186,7 @@ impl Simulation {
         let sensors = Sensors::new(&scenario.sensors)?;
         Ok(Self {
             scenario: scenario.clone(),
-            v_nominal: scenario.vehicle.v_diag(),
+            inv_v_nominal: scenario.vehicle.v_diag().map(|v| 1.0 / v),
             design,
             controller,
             plant,
@@ -265,29 +266,38 @@ impl Simulation {
         // w at the RK4 stage times of one controller step: t_k + m·hp/2.
         let grid = 0.5 * hp;
         let stages = 2 * substeps as usize + 1;
-        let sampler = self.disturbance.stage_sampler(grid, stages);
+        let mut sampler = self.disturbance.stage_sampler(h, grid, stages);
         let mut w_stages = vec![Vector3::zeros(); stages];
-        let mut eta = self.plant.state.euler_zyx_rad();
+        let mut tau_stages = vec![Vector3::zeros(); stages];
+        let perfect_sensors = self.sensors.is_perfect();
+        // η with its sines and cosines, read off the quaternion (eq. 1).
+        let mut attitude = self.plant.state.euler_angles();
 
         for k in 0..steps {
             let t_k = k as f64 * h;
+            let eta = attitude.eta_rad;
             let omega = self.plant.state.omega_b_rad_s;
-            let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
+            let (measured, omega_meas) = if perfect_sensors {
+                (attitude, omega)
+            } else {
+                let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
+                (EulerAngles::from_angles(&eta_meas), omega_meas)
+            };
             let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
             let out = self
                 .controller
-                .step(&eta_meas, &omega_meas, &p, self.u_t, h);
+                .step(&measured, &omega_meas, &p, self.u_t, h);
             if let Some(bank) = self.rotors.as_mut() {
                 bank.command(&out.omega_sq);
             }
-            self.disturbance.fill_stages(&sampler, t_k, &mut w_stages);
+            self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
 
             // Eq. 26 from the plant's own derivative at t_k.
             let tau = self.torque_b_nm(0.0, &w_stages[0], &out.u_applied);
             let omega_dot = angular_acceleration_b(&self.j_true, &omega, &tau);
-            let eta_ddot = euler_accelerations(&eta, &omega, &omega_dot);
+            let eta_ddot = euler_accelerations_at(&attitude, &omega, &omega_dot);
             let x1_ddot = eta_ddot - out.r_ddot_rad_s2;
-            let delta = x1_ddot.component_div(&self.v_nominal) - out.u_applied;
+            let delta = x1_ddot.component_mul(&self.inv_v_nominal) - out.u_applied;
 
             let err_rad = wrap_angles(eta - out.r_rad);
             let err_deg = err_rad.map(f64::to_degrees);
@@ -319,23 +329,28 @@ impl Simulation {
                 });
             }
 
-            // Plant over [t_k, t_k + h]: stage times fall on the half-step grid.
-            let u_applied = out.u_applied;
+            // Plant over [t_k, t_k + h]: the torque depends on time only, so
+            // it is evaluated once per stage time t_k + m·hp/2 (m = 0 is the
+            // τ of eq. 26 above) and shared by neighbouring substeps.
+            tau_stages[0] = tau;
+            for (m, tau_m) in tau_stages.iter_mut().enumerate().skip(1) {
+                *tau_m = self.torque_b_nm(m as f64 * grid, &w_stages[m], &out.u_applied);
+            }
             let mut plant = self.plant;
-            for j in 0..substeps {
-                let t0 = f64::from(j) * hp;
-                plant.step_rk4(t0, hp, |t, _s| {
-                    // t ≥ 0 lies on the grid up to rounding: truncating t/grid + 1/2 rounds it.
-                    let m = ((t / grid + 0.5) as usize).min(stages - 1);
-                    self.torque_b_nm(t, &w_stages[m], &u_applied)
-                });
+            for j in 0..substeps as usize {
+                let taus = [
+                    tau_stages[2 * j],
+                    tau_stages[2 * j + 1],
+                    tau_stages[2 * j + 2],
+                ];
+                plant.step_rk4_timed(hp, &taus);
             }
             self.plant = plant;
             if let Some(bank) = self.rotors.as_mut() {
                 bank.advance(h);
             }
-            eta = self.plant.state.euler_zyx_rad();
-            self.check_divergence(t_k + h, &eta, max_pitch_rad)?;
+            attitude = self.plant.state.euler_angles();
+            self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }

@@ -116,6 +116,18 @@ impl Sensors {
         &self.settings
     }
 
+    /// True when the sensors are perfect: no noise, no bias, no delay, so
+    /// that [`Sensors::measure`] returns its arguments.
+    pub fn is_perfect(&self) -> bool {
+        let s = &self.settings;
+        s.delay_samples == 0
+            && s.gyro_noise_std_rad_s
+                .iter()
+                .chain(&s.attitude_noise_std_rad)
+                .chain(&s.gyro_bias_rad_s)
+                .all(|x| *x == 0.0)
+    }
+
     /// One controller sample: takes the true (η, Ω) and returns the measured
     /// (η̃, Ω̃) of `delay_samples` samples ago (the first measurement while
     /// fewer have been taken).

@@ -410,3 +410,43 @@ fn entry_names_are_lowercase() {
     assert!(parse("Input").is_err());
     assert_eq!(Entry::default(), Entry::Input);
 }
+
+#[test]
+fn stage_sampler_matches_direct_evaluation() {
+    // Two sines with phases, a constant and a step: the stage values of
+    // consecutive controller steps (phasors rotated step to step, resynchronised
+    // every RESYNC_STEPS) and of a jump must equal w(t) at the stage times.
+    let settings = DisturbanceSettings {
+        sine: vec![
+            SineSpec::eq48(),
+            SineSpec {
+                amplitude: [3.0, -2.0, 40.0],
+                frequency_rad_s: [37.0, 0.01, 250.0],
+                phase_rad: [0.3, -1.0, 2.0],
+            },
+        ],
+        constant: vec![ConstantSpec {
+            value: [1.0, 2.0, 3.0],
+        }],
+        step: vec![StepSpec {
+            time_s: 1.0005,
+            value: [-5.0, 0.0, 5.0],
+        }],
+        ..DisturbanceSettings::default()
+    };
+    let d = Disturbance::build(&settings, 40.0, &[]).unwrap();
+    let (h, grid, count) = (1e-3, 2.5e-4, 5);
+    let mut sampler = d.stage_sampler(h, grid, count);
+    let mut out = vec![Vector3::zeros(); count];
+    let mut worst = 0.0_f64;
+    let steps: Vec<u64> = (0..30_000).chain([35_000, 35_001, 12]).collect();
+    for k in steps {
+        d.fill_stages(&mut sampler, k, &mut out);
+        for (m, w) in out.iter().enumerate() {
+            let t = k as f64 * h + m as f64 * grid;
+            worst = worst.max((w - d.value(t)).amax());
+        }
+    }
+    // Amplitudes up to 5000: 1e-9 absolute is 2e-13 relative.
+    assert!(worst < 1e-9, "largest difference {worst:e}");
+}

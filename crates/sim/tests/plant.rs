@@ -266,3 +266,24 @@ fn torque_is_evaluated_at_the_rk4_stage_times() {
     let expected = c * 2.0_f64.powi(4) / (4.0 * j.x);
     assert_relative_eq!(plant.state.omega_b_rad_s.x, expected, max_relative = 1e-13);
 }
+
+#[test]
+fn timed_step_equals_the_general_step_for_a_time_only_torque() {
+    // step_rk4_timed takes the torque at t, t + h/2, t + h; for a torque that
+    // depends on time only it must be the very same RK4 step as step_rk4.
+    let j = asymmetric_inertia();
+    let start = AttitudeState {
+        q_ib: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
+        omega_b_rad_s: Vector3::new(0.7, -1.3, 0.4),
+    };
+    let tau = |t: f64| Vector3::new(0.02 * (3.0 * t).sin(), -0.01 * t, 0.005 * (t * t).cos());
+    let mut general = Plant::new(j, start);
+    let mut timed = Plant::new(j, start);
+    let dt = 2e-3;
+    for k in 0..500 {
+        let t = k as f64 * dt;
+        general.step_rk4(t, dt, |ts, _| tau(ts));
+        timed.step_rk4_timed(dt, &[tau(t), tau(t + 0.5 * dt), tau(t + dt)]);
+        assert_eq!(general.state, timed.state, "step {k}");
+    }
+}

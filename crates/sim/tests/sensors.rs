@@ -19,6 +19,32 @@ fn perfect_by_default() {
         let (eta, omega) = truth(k);
         assert_eq!(s.measure(&eta, &omega), (eta, omega));
     }
+    assert!(s.is_perfect());
+    // Any noise, bias or delay makes the sensors imperfect.
+    let imperfect = [
+        SensorSettings {
+            gyro_noise_std_rad_s: [0.0, 1e-3, 0.0],
+            ..SensorSettings::default()
+        },
+        SensorSettings {
+            gyro_bias_rad_s: [0.0, 0.0, -1e-4],
+            ..SensorSettings::default()
+        },
+        SensorSettings {
+            attitude_noise_std_rad: [1e-4, 0.0, 0.0],
+            ..SensorSettings::default()
+        },
+        SensorSettings {
+            delay_samples: 1,
+            ..SensorSettings::default()
+        },
+    ];
+    for settings in imperfect {
+        assert!(
+            !Sensors::new(&settings).unwrap().is_perfect(),
+            "{settings:?}"
+        );
+    }
 }
 
 #[test]
