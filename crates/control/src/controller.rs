@@ -455,7 +455,7 @@ impl<T: Real> AttitudeController<T> {
             }
         }
 
-        let command = Command {
+        self.last = Command {
             u,
             u_lqr,
             u_dist,
@@ -467,8 +467,7 @@ impl<T: Real> AttitudeController<T> {
             reference: filtered,
             flags,
         };
-        self.last = command;
-        command
+        self.last
     }
 }
 

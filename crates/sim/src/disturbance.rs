@@ -602,9 +602,16 @@ impl Disturbance {
                     }
                     r
                 };
+                let offset = |dt: f64| {
+                    let r = rotation(dt);
+                    StageOffset {
+                        sin: r.map(|x| x.0),
+                        cos: r.map(|x| x.1),
+                    }
+                };
                 sines.push(SinePhasor {
                     spec: *s,
-                    offsets: (0..count).map(|m| rotation(m as f64 * dt_grid_s)).collect(),
+                    offsets: (0..count).map(|m| offset(m as f64 * dt_grid_s)).collect(),
                     step: rotation(step_s),
                     at: [(0.0, 1.0); 3],
                 });
@@ -635,8 +642,9 @@ impl Disturbance {
     /// 10⁻¹³ of the amplitude).
     pub fn fill_stages(&self, sampler: &mut StageSampler, k: u64, out: &mut [Vector3<f64>]) {
         let n = sampler.count.min(out.len());
+        let out = &mut out[..n];
         let t_k_s = k as f64 * sampler.step_s;
-        for (m, o) in out.iter_mut().enumerate().take(n) {
+        for (m, o) in out.iter_mut().enumerate() {
             *o = Vector3::zeros();
             if sampler.only_sines {
                 continue;
@@ -652,6 +660,9 @@ impl Disturbance {
             && k % StageSampler::RESYNC_STEPS != 0;
         sampler.at_step = Some(k);
         for sine in &mut sampler.sines {
+            // A·sin(ω·t_k + φ) and A·cos(ω·t_k + φ) per axis.
+            let mut a_sin = [0.0; 3];
+            let mut a_cos = [0.0; 3];
             for j in 0..3 {
                 let (sk, ck) = if rotate {
                     let (s0, c0) = sine.at[j];
@@ -661,22 +672,31 @@ impl Disturbance {
                     (sine.spec.frequency_rad_s[j] * t_k_s + sine.spec.phase_rad[j]).sin_cos()
                 };
                 sine.at[j] = (sk, ck);
-                let a = sine.spec.amplitude[j];
-                for (o, offset) in out.iter_mut().zip(&sine.offsets).take(n) {
-                    let (sin_m, cos_m) = offset[j];
-                    o[j] += a * (sk * cos_m + ck * sin_m);
+                a_sin[j] = sine.spec.amplitude[j] * sk;
+                a_cos[j] = sine.spec.amplitude[j] * ck;
+            }
+            for (o, offset) in out.iter_mut().zip(&sine.offsets[..n]) {
+                for j in 0..3 {
+                    o[j] += a_sin[j] * offset.cos[j] + a_cos[j] * offset.sin[j];
                 }
             }
         }
     }
 }
 
+/// (sin, cos) of ω·m·Δ per axis for one stage m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StageOffset {
+    sin: [f64; 3],
+    cos: [f64; 3],
+}
+
 /// One sine component's phasor for [`Disturbance::fill_stages`].
 #[derive(Debug, Clone, PartialEq)]
 struct SinePhasor {
     spec: SineSpec,
-    /// (sin, cos)(ω·m·Δ) per stage m and axis.
-    offsets: Vec<[(f64, f64); 3]>,
+    /// Per stage m: (sin, cos)(ω·m·Δ) per axis.
+    offsets: Vec<StageOffset>,
     /// (sin, cos)(ω·step) per axis.
     step: [(f64, f64); 3],
     /// (sin, cos)(ω·t_k + φ) per axis at the last step filled.

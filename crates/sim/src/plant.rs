@@ -172,6 +172,9 @@ pub struct Plant {
     inertia_kg_m2: Vector3<f64>,
     /// 1/J per axis, 1/(kg·m²).
     inv_inertia: Vector3<f64>,
+    /// Gyroscopic coefficients of eq. 4 for diagonal J:
+    /// ((J_yy − J_zz)/J_xx, (J_zz − J_xx)/J_yy, (J_xx − J_yy)/J_zz).
+    gyro: Vector3<f64>,
     /// Current attitude and angular velocity.
     pub state: AttitudeState,
 }
@@ -185,14 +188,15 @@ struct Flat {
 }
 
 impl Flat {
+    /// `self + (h_q·d.q, h_omega·d.omega)`.
     #[inline(always)]
-    fn axpy(&self, h: f64, d: &Flat) -> Flat {
+    fn axpy(&self, h_q: f64, h_omega: f64, d: &Flat) -> Flat {
         let mut out = *self;
         for i in 0..4 {
-            out.q[i] += h * d.q[i];
+            out.q[i] += h_q * d.q[i];
         }
         for i in 0..3 {
-            out.omega[i] += h * d.omega[i];
+            out.omega[i] += h_omega * d.omega[i];
         }
         out
     }
@@ -204,6 +208,11 @@ impl Plant {
         Self {
             inertia_kg_m2,
             inv_inertia: inertia_kg_m2.map(|j| 1.0 / j),
+            gyro: Vector3::new(
+                (inertia_kg_m2[1] - inertia_kg_m2[2]) / inertia_kg_m2[0],
+                (inertia_kg_m2[2] - inertia_kg_m2[0]) / inertia_kg_m2[1],
+                (inertia_kg_m2[0] - inertia_kg_m2[1]) / inertia_kg_m2[2],
+            ),
             state,
         }
     }
@@ -228,26 +237,25 @@ impl Plant {
         kinetic_energy_j(&self.inertia_kg_m2, &self.state.omega_b_rad_s)
     }
 
-    /// Eqs. 2 and 4 at the state `x` under torque `tau`: q̇ = ½·q ⊗ (0, Ω),
-    /// Ω̇ = J⁻¹(τ − Ω × J·Ω), written out.
+    /// Eqs. 2 and 4 at the state `x` under torque `tau`, written out:
+    /// 2·q̇ = q ⊗ (0, Ω) (the factor ½ is applied by the caller) and, for
+    /// diagonal J, Ω̇_x = τ_x/J_xx + (J_yy − J_zz)/J_xx·Ω_y·Ω_z and cyclically,
+    /// which is J⁻¹(τ − Ω × J·Ω).
     #[inline(always)]
     fn derivative(&self, x: &Flat, tau: &Vector3<f64>) -> Flat {
         let [w, a, b, c] = x.q;
         let [p, q, r] = x.omega;
-        let (hp, hq, hr) = (0.5 * p, 0.5 * q, 0.5 * r);
-        let j = &self.inertia_kg_m2;
-        let (jp, jq, jr) = (j[0] * p, j[1] * q, j[2] * r);
         Flat {
             q: [
-                -(a * hp + b * hq + c * hr),
-                w * hp + (b * hr - c * hq),
-                w * hq + (c * hp - a * hr),
-                w * hr + (a * hq - b * hp),
+                -(a * p + b * q + c * r),
+                w * p + (b * r - c * q),
+                w * q + (c * p - a * r),
+                w * r + (a * q - b * p),
             ],
             omega: [
-                (tau[0] - (q * jr - r * jq)) * self.inv_inertia[0],
-                (tau[1] - (r * jp - p * jr)) * self.inv_inertia[1],
-                (tau[2] - (p * jq - q * jp)) * self.inv_inertia[2],
+                tau[0] * self.inv_inertia[0] + self.gyro[0] * (q * r),
+                tau[1] * self.inv_inertia[1] + self.gyro[1] * (r * p),
+                tau[2] * self.inv_inertia[2] + self.gyro[2] * (p * q),
             ],
         }
     }
@@ -281,11 +289,74 @@ impl Plant {
 
     /// [`Plant::step_rk4`] for a torque that depends on time only (actuator
     /// commands, motor lag, w(t)), given at the stage times t, t + h/2 and
-    /// t + h as `tau_b_nm` (N·m). The same step, without a call per stage.
+    /// t + h as `tau_b_nm` (N·m): the same RK4 step, arranged so that the
+    /// attitude waits for one quaternion product only.
+    ///
+    /// Eq. 4 does not involve q, so the stages of Ω come first. The
+    /// kinematics q̇ = q ⊗ p(t), p = (0, Ω/2), are linear in q with
+    /// right-multiplication by p, so each RK4 stage of q is q₀ times a
+    /// quaternion built from the Ω stages alone: with p₁…p₄ the stage values,
+    ///
+    /// ```text
+    /// s_a = 1 + (h/2)·p₁,  t₂ = s_a ⊗ p₂,  s_b = 1 + (h/2)·t₂,  t₃ = s_b ⊗ p₃,
+    /// s_c = 1 + h·t₃,      t₄ = s_c ⊗ p₄,
+    /// q₁ = q₀ ⊗ m,  m = 1 + (h/6)·(p₁ + 2·t₂ + 2·t₃ + t₄),
+    /// ```
+    ///
+    /// which is algebraically the staged RK4 (k₂ = q₀ ⊗ t₂, and so on); only
+    /// the rounding differs.
     #[inline]
     pub fn step_rk4_timed(&mut self, dt_s: f64, tau_b_nm: &[Vector3<f64>; 3]) {
-        const TIME_OF_STAGE: [usize; 4] = [0, 1, 1, 2];
-        self.rk4_core(dt_s, |stage, _| tau_b_nm[TIME_OF_STAGE[stage]]);
+        let h = dt_s;
+        let half = 0.5 * h;
+        let w0 = self.state.omega_b_rad_s;
+        let w0 = [w0[0], w0[1], w0[2]];
+        let inv_j = &self.inv_inertia;
+        let g = &self.gyro;
+        // τ/J at the three stage times.
+        let at = tau_b_nm.map(|t| [t[0] * inv_j[0], t[1] * inv_j[1], t[2] * inv_j[2]]);
+        let alpha = |w: &[f64; 3], a: &[f64; 3]| {
+            [
+                a[0] + g[0] * (w[1] * w[2]),
+                a[1] + g[1] * (w[2] * w[0]),
+                a[2] + g[2] * (w[0] * w[1]),
+            ]
+        };
+        let add = |x: &[f64; 3], k: f64, d: &[f64; 3]| {
+            [x[0] + k * d[0], x[1] + k * d[1], x[2] + k * d[2]]
+        };
+        let a1 = alpha(&w0, &at[0]);
+        let wa = add(&w0, half, &a1);
+        let a2 = alpha(&wa, &at[1]);
+        let wb = add(&w0, half, &a2);
+        let a3 = alpha(&wb, &at[1]);
+        let wc = add(&w0, h, &a3);
+        let a4 = alpha(&wc, &at[2]);
+        let sixth = h / 6.0;
+        let mut w1 = w0;
+        for i in 0..3 {
+            w1[i] += sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i]);
+        }
+        // Kinematics: pure stage quaternions p = Ω/2 (vector parts).
+        let p = |w: &[f64; 3]| [0.5 * w[0], 0.5 * w[1], 0.5 * w[2]];
+        let (p1, p2, p3, p4) = (p(&w0), p(&wa), p(&wb), p(&wc));
+        let s_a = [1.0, half * p1[0], half * p1[1], half * p1[2]];
+        let t2 = mul_pure(&s_a, &p2);
+        let s_b = [1.0 + half * t2[0], half * t2[1], half * t2[2], half * t2[3]];
+        let t3 = mul_pure(&s_b, &p3);
+        let s_c = [1.0 + h * t3[0], h * t3[1], h * t3[2], h * t3[3]];
+        let t4 = mul_pure(&s_c, &p4);
+        let mut m = [1.0, 0.0, 0.0, 0.0];
+        for i in 0..4 {
+            let p1i = if i == 0 { 0.0 } else { p1[i - 1] };
+            m[i] += sixth * (p1i + 2.0 * (t2[i] + t3[i]) + t4[i]);
+        }
+        let q0 = self.state.q_ib.quaternion().coords;
+        let q1 = mul(&[q0[3], q0[0], q0[1], q0[2]], &m);
+        self.state = AttitudeState {
+            q_ib: renormalized(&q1),
+            omega_b_rad_s: Vector3::new(w1[0], w1[1], w1[2]),
+        };
     }
 
     /// Classic RK4 on (q, Ω); `torque(stage, x)` for stages 0..4.
@@ -298,31 +369,69 @@ impl Plant {
             q: [q0[3], q0[0], q0[1], q0[2]],
             omega: [w0[0], w0[1], w0[2]],
         };
+        // `derivative` returns 2·q̇: the quaternion coefficients carry ½.
         let k1 = self.derivative(&x0, &torque(0, &x0));
-        let x = x0.axpy(half, &k1);
+        let x = x0.axpy(0.5 * half, half, &k1);
         let k2 = self.derivative(&x, &torque(1, &x));
-        let x = x0.axpy(half, &k2);
+        let x = x0.axpy(0.5 * half, half, &k2);
         let k3 = self.derivative(&x, &torque(2, &x));
-        let x = x0.axpy(h, &k3);
+        let x = x0.axpy(half, h, &k3);
         let k4 = self.derivative(&x, &torque(3, &x));
         let sixth = h / 6.0;
         let mut x1 = x0;
         for i in 0..4 {
-            x1.q[i] += sixth * (k1.q[i] + 2.0 * (k2.q[i] + k3.q[i]) + k4.q[i]);
+            x1.q[i] += (0.5 * sixth) * (k1.q[i] + 2.0 * (k2.q[i] + k3.q[i]) + k4.q[i]);
         }
         for i in 0..3 {
             x1.omega[i] += sixth * (k1.omega[i] + 2.0 * (k2.omega[i] + k3.omega[i]) + k4.omega[i]);
         }
-        let [w, a, b, c] = x1.q;
-        let inv_norm = 1.0 / (w * w + a * a + b * b + c * c).sqrt();
         self.state = AttitudeState {
-            q_ib: UnitQuaternion::new_unchecked(Quaternion::new(
-                w * inv_norm,
-                a * inv_norm,
-                b * inv_norm,
-                c * inv_norm,
-            )),
+            q_ib: renormalized(&x1.q),
             omega_b_rad_s: Vector3::new(x1.omega[0], x1.omega[1], x1.omega[2]),
         };
     }
+}
+
+/// The Hamilton product a ⊗ b of quaternions (w, x, y, z).
+#[inline(always)]
+fn mul(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - (a[1] * b[1] + a[2] * b[2] + a[3] * b[3]),
+        a[0] * b[1] + a[1] * b[0] + (a[2] * b[3] - a[3] * b[2]),
+        a[0] * b[2] + a[2] * b[0] + (a[3] * b[1] - a[1] * b[3]),
+        a[0] * b[3] + a[3] * b[0] + (a[1] * b[2] - a[2] * b[1]),
+    ]
+}
+
+/// a ⊗ (0, v) for a quaternion a = (w, x, y, z) and a pure quaternion v.
+#[inline(always)]
+fn mul_pure(a: &[f64; 4], v: &[f64; 3]) -> [f64; 4] {
+    [
+        -(a[1] * v[0] + a[2] * v[1] + a[3] * v[2]),
+        a[0] * v[0] + (a[2] * v[2] - a[3] * v[1]),
+        a[0] * v[1] + (a[3] * v[0] - a[1] * v[2]),
+        a[0] * v[2] + (a[1] * v[1] - a[2] * v[0]),
+    ]
+}
+
+/// q/|q| for q = (w, x, y, z) after an integration step. Near unit norm
+/// (|q|² = 1 + δ, |δ| < 10⁻⁶, always the case after an RK4 step from a unit
+/// quaternion) one Newton step for 1/√(1 + δ), 1 − δ/2, is exact to rounding
+/// (its error is 3δ²/8 < 4·10⁻¹³ at the bound and far below f64's resolution
+/// for the δ ~ 10⁻¹⁵ of a step); otherwise the square root is taken.
+#[inline(always)]
+fn renormalized(q: &[f64; 4]) -> UnitQuaternion<f64> {
+    let n = q[0] * q[0] + q[1] * q[1] + (q[2] * q[2] + q[3] * q[3]);
+    let delta = n - 1.0;
+    let scale = if delta.abs() < 1e-6 {
+        1.0 - 0.5 * delta
+    } else {
+        1.0 / n.sqrt()
+    };
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        q[0] * scale,
+        q[1] * scale,
+        q[2] * scale,
+        q[3] * scale,
+    ))
 }

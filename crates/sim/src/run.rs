@@ -371,6 +371,18 @@ impl Simulation {
         max_pitch_rad: f64,
     ) -> Result<(), SimError> {
         let s = &self.plant.state;
+        let (q, w) = (&s.q_ib.coords, &s.omega_b_rad_s);
+        // Fast path: the quaternion is finite (its sum is, unless a component is not),
+        // every rate is at most 1e4 rad/s (false for NaN) and the pitch is in range.
+        let q_sum = q[0] + q[1] + q[2] + q[3];
+        if q_sum.is_finite()
+            && w[0].abs() <= 1.0e4
+            && w[1].abs() <= 1.0e4
+            && w[2].abs() <= 1.0e4
+            && eta[1].abs() < max_pitch_rad
+        {
+            return Ok(());
+        }
         let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
             && s.omega_b_rad_s.iter().all(|x| x.is_finite());
         if !finite {

@@ -218,6 +218,24 @@ impl Default for ReferenceSection {
     }
 }
 
+/// ⌊x⌋, equal in value to `f64::floor`, by integer truncation where that is exact
+/// (|x| < 2⁵²; beyond, every f64 is an integer): the baseline x86-64 target
+/// has no rounding instruction and `f64::floor` is a library call there.
+#[inline]
+fn floor(x: f64) -> f64 {
+    const EXACT: f64 = 4_503_599_627_370_496.0; // 2^52
+    if x.abs() < EXACT {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
 impl ReferenceSection {
     /// The setpoint p(t) in rad, before the prefilter.
     pub fn setpoint_rad(&self, t_s: f64) -> [f64; 3] {
@@ -228,7 +246,7 @@ impl ReferenceSection {
                 ReferenceKind::Hover => centre,
                 ReferenceKind::Square => {
                     let cycles = (t_s + self.phase_s[i]) / self.period_s[i];
-                    if cycles - cycles.floor() < 0.5 {
+                    if cycles - floor(cycles) < 0.5 {
                         centre + self.amplitude_deg[i]
                     } else {
                         centre - self.amplitude_deg[i]
@@ -680,5 +698,39 @@ impl Scenario {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor;
+
+    #[test]
+    fn fast_floor_equals_the_library_floor() {
+        let values = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.999_999_999_999_999_6,
+            -3.000_000_000_000_000_4,
+            1e15 + 0.5,
+            -1e15 - 0.5,
+            4.5e15,
+            -4.6e15,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+        ];
+        for x in values {
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        for k in -2000..2000 {
+            let x = f64::from(k) * 0.37 + 1e-3;
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        assert!(floor(f64::NAN).is_nan());
     }
 }

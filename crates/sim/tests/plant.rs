@@ -269,8 +269,10 @@ fn torque_is_evaluated_at_the_rk4_stage_times() {
 
 #[test]
 fn timed_step_equals_the_general_step_for_a_time_only_torque() {
-    // step_rk4_timed takes the torque at t, t + h/2, t + h; for a torque that
-    // depends on time only it must be the very same RK4 step as step_rk4.
+    // step_rk4_timed takes the torque at t, t + h/2, t + h and factors the
+    // kinematics stages into one quaternion product; for a torque that
+    // depends on time only it must be the same RK4 step as step_rk4, up to
+    // rounding, step after step.
     let j = asymmetric_inertia();
     let start = AttitudeState {
         q_ib: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
@@ -280,10 +282,24 @@ fn timed_step_equals_the_general_step_for_a_time_only_torque() {
     let mut general = Plant::new(j, start);
     let mut timed = Plant::new(j, start);
     let dt = 2e-3;
-    for k in 0..500 {
+    for k in 0..5000 {
         let t = k as f64 * dt;
         general.step_rk4(t, dt, |ts, _| tau(ts));
         timed.step_rk4_timed(dt, &[tau(t), tau(t + 0.5 * dt), tau(t + dt)]);
-        assert_eq!(general.state, timed.state, "step {k}");
+        let dq = (general.state.q_ib.coords - timed.state.q_ib.coords).amax();
+        let dw = (general.state.omega_b_rad_s - timed.state.omega_b_rad_s).amax();
+        assert!(
+            dq < 1e-12 && dw < 1e-12,
+            "step {k}: |dq| = {dq:e}, |dw| = {dw:e}"
+        );
     }
+    // ... and both differ from a twice-as-coarse run by the O(h^4) amount,
+    // so the comparison above is not vacuous.
+    let mut coarse = Plant::new(j, start);
+    for k in 0..2500 {
+        let t = k as f64 * 2.0 * dt;
+        coarse.step_rk4_timed(2.0 * dt, &[tau(t), tau(t + dt), tau(t + 2.0 * dt)]);
+    }
+    let d = (coarse.state.omega_b_rad_s - timed.state.omega_b_rad_s).amax();
+    assert!(d > 1e-11, "coarse differs by {d:e}");
 }
