@@ -55,9 +55,9 @@ fn bench_step<T: Real>(c: &mut Criterion, name: &str, mixer: bool, setpoint_rad:
             };
             let cmd = ctl.step(black_box(&m), black_box(&reference), h);
             let acc = v.component_mul(&cmd.u_applied);
+            black_box(cmd);
             eta += rate * h;
             rate += acc * h;
-            black_box(cmd)
         })
     });
 }

@@ -361,22 +361,25 @@ impl<T: Real> AttitudeController<T> {
     }
 
     /// One controller step of length `dt_s` (the time until the next step).
+    ///
+    /// Returns the command, kept in the controller until the next step (no
+    /// copy of its forty-odd numbers per call; see also
+    /// [`AttitudeController::last_command`]).
     pub fn step(
         &mut self,
         measurement: &Measurement<T>,
         reference: &Reference<T>,
         dt_s: T,
-    ) -> Command<T> {
+    ) -> &Command<T> {
         let attitude = measurement.attitude.resolve();
         let omega = measurement.omega_b_rad_s;
         let dt_ok = dt_s.is_finite() && dt_s > T::zero();
         let input_ok =
             attitude.is_finite() && omega.iter().all(|x| x.is_finite()) && reference.is_finite();
         if !input_ok {
-            let mut held = self.last;
-            held.flags.invalid_input = true;
-            held.flags.invalid_dt = !dt_ok;
-            return held;
+            self.last.flags.invalid_input = true;
+            self.last.flags.invalid_dt = !dt_ok;
+            return &self.last;
         }
         let h = if dt_ok { dt_s } else { T::zero() };
 
@@ -467,7 +470,12 @@ impl<T: Real> AttitudeController<T> {
             reference: filtered,
             flags,
         };
-        self.last
+        &self.last
+    }
+
+    /// The command of the last step (the held one after an invalid input).
+    pub fn last_command(&self) -> &Command<T> {
+        &self.last
     }
 }
 

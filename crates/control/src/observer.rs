@@ -181,7 +181,7 @@ impl<T: Real> StepMap<T> {
         map
     }
 
-    #[inline]
+    #[inline(always)]
     fn apply(&self, s: &ObserverState<T>, x1: &Vector3<T>, u: &Vector3<T>) -> ObserverState<T> {
         let mut next = *s;
         for i in 0..3 {
@@ -298,7 +298,7 @@ impl<T: Real> DisturbanceObserver<T> {
 
     /// Advances q1, q2 over `h_s` seconds with x1 and the applied input
     /// `u_applied` held (eqs. 31–32, stepped as [`ObserverSettings::discretization`]).
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, x1: &Vector3<T>, u_applied: &Vector3<T>, h_s: T) {
         let rk4 = match self.settings.discretization {
             Discretization::AdamsBashforth2 => {

@@ -178,7 +178,7 @@ fn bad_measurements_hold_the_last_command_and_raise_flags() {
         omega_b_rad_s: Vector3::zeros(),
     };
     let r = Reference::hold(Vector3::zeros(), 5.2e7);
-    let good = c.step(&m, &r, 1e-3);
+    let good = *c.step(&m, &r, 1e-3);
     assert!(good.flags.is_nominal());
     let nan = Measurement {
         omega_b_rad_s: Vector3::new(f64::NAN, 0.0, 0.0),
