@@ -303,8 +303,10 @@ impl Plant {
     /// q₁ = q₀ ⊗ m,  m = 1 + (h/6)·(p₁ + 2·t₂ + 2·t₃ + t₄),
     /// ```
     ///
-    /// which is algebraically the staged RK4 (k₂ = q₀ ⊗ t₂, and so on); only
-    /// the rounding differs.
+    /// which is algebraically the staged RK4 (k₂ = q₀ ⊗ t₂, and so on). The
+    /// Ω stages likewise keep the torque part off the chain from one stage to
+    /// the next (see the comments in the code). Only the rounding differs
+    /// from [`Plant::step_rk4`] (tested).
     #[inline]
     pub fn step_rk4_timed(&mut self, dt_s: f64, tau_b_nm: &[Vector3<f64>; 3]) {
         let h = dt_s;
@@ -313,29 +315,33 @@ impl Plant {
         let w0 = [w0[0], w0[1], w0[2]];
         let inv_j = &self.inv_inertia;
         let g = &self.gyro;
+        let sixth = h / 6.0;
         // τ/J at the three stage times.
         let at = tau_b_nm.map(|t| [t[0] * inv_j[0], t[1] * inv_j[1], t[2] * inv_j[2]]);
-        let alpha = |w: &[f64; 3], a: &[f64; 3]| {
-            [
-                a[0] + g[0] * (w[1] * w[2]),
-                a[1] + g[1] * (w[2] * w[0]),
-                a[2] + g[2] * (w[0] * w[1]),
-            ]
+        // Eq. 4 per stage: Ω̇ = τ/J + g∘P(Ω) with P(Ω) = (Ω_y·Ω_z, Ω_z·Ω_x, Ω_x·Ω_y).
+        // Each RK4 stage Ω₀ + c·Ω̇ is formed as (Ω₀ + c·τ/J) + (c·g)∘P(Ω),
+        // where only the product P(Ω) waits for the previous stage.
+        let products = |w: &[f64; 3]| [w[1] * w[2], w[2] * w[0], w[0] * w[1]];
+        let stage = |c: f64, a: &[f64; 3], pw: &[f64; 3]| {
+            let mut out = [0.0; 3];
+            for i in 0..3 {
+                out[i] = (w0[i] + c * a[i]) + (c * g[i]) * pw[i];
+            }
+            out
         };
-        let add = |x: &[f64; 3], k: f64, d: &[f64; 3]| {
-            [x[0] + k * d[0], x[1] + k * d[1], x[2] + k * d[2]]
-        };
-        let a1 = alpha(&w0, &at[0]);
-        let wa = add(&w0, half, &a1);
-        let a2 = alpha(&wa, &at[1]);
-        let wb = add(&w0, half, &a2);
-        let a3 = alpha(&wb, &at[1]);
-        let wc = add(&w0, h, &a3);
-        let a4 = alpha(&wc, &at[2]);
-        let sixth = h / 6.0;
-        let mut w1 = w0;
+        let pr1 = products(&w0);
+        let wa = stage(half, &at[0], &pr1);
+        let pr2 = products(&wa);
+        let wb = stage(half, &at[1], &pr2);
+        let pr3 = products(&wb);
+        let wc = stage(h, &at[1], &pr3);
+        let pr4 = products(&wc);
+        // Ω₁ = Ω₀ + (h/6)·Σ weights·(τ/J + g∘P) = (Ω₀ + (h/6)·Σ τ/J) + (h/6)·g∘Σ P.
+        let mut w1 = [0.0; 3];
         for i in 0..3 {
-            w1[i] += sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i]);
+            let torque_part = w0[i] + sixth * (at[0][i] + 4.0 * at[1][i] + at[2][i]);
+            let gyro_part = (sixth * g[i]) * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
+            w1[i] = torque_part + gyro_part;
         }
         // Kinematics: pure stage quaternions p = Ω/2 (vector parts).
         let p = |w: &[f64; 3]| [0.5 * w[0], 0.5 * w[1], 0.5 * w[2]];
