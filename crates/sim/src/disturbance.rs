@@ -644,17 +644,22 @@ impl Disturbance {
         let n = sampler.count.min(out.len());
         let out = &mut out[..n];
         let t_k_s = k as f64 * sampler.step_s;
-        for (m, o) in out.iter_mut().enumerate() {
-            *o = Vector3::zeros();
-            if sampler.only_sines {
-                continue;
-            }
-            let t = t_k_s + m as f64 * sampler.dt_grid_s;
-            for c in &self.components {
-                if !matches!(c, Component::Sine(_)) {
-                    *o += c.value(t);
+        // Sines are added below (the first one assigns when there is nothing else).
+        let mut assign = sampler.only_sines;
+        if !assign {
+            for (m, o) in out.iter_mut().enumerate() {
+                *o = Vector3::zeros();
+                let t = t_k_s + m as f64 * sampler.dt_grid_s;
+                for c in &self.components {
+                    if !matches!(c, Component::Sine(_)) {
+                        *o += c.value(t);
+                    }
                 }
             }
+        }
+        if assign && sampler.sines.is_empty() {
+            // No component at all: w = 0.
+            out.fill(Vector3::zeros());
         }
         let rotate = sampler.at_step.is_some_and(|prev| prev + 1 == k)
             && k % StageSampler::RESYNC_STEPS != 0;
@@ -676,10 +681,14 @@ impl Disturbance {
                 a_cos[j] = sine.spec.amplitude[j] * ck;
             }
             for (o, offset) in out.iter_mut().zip(&sine.offsets[..n]) {
-                for j in 0..3 {
-                    o[j] += a_sin[j] * offset.cos[j] + a_cos[j] * offset.sin[j];
-                }
+                let w = Vector3::new(
+                    a_sin[0] * offset.cos[0] + a_cos[0] * offset.sin[0],
+                    a_sin[1] * offset.cos[1] + a_cos[1] * offset.sin[1],
+                    a_sin[2] * offset.cos[2] + a_cos[2] * offset.sin[2],
+                );
+                *o = if assign { w } else { *o + w };
             }
+            assign = false;
         }
     }
 }

@@ -322,19 +322,20 @@ impl Plant {
         // Each RK4 stage Ω₀ + c·Ω̇ is formed as (Ω₀ + c·τ/J) + (c·g)∘P(Ω),
         // where only the product P(Ω) waits for the previous stage.
         let products = |w: &[f64; 3]| [w[1] * w[2], w[2] * w[0], w[0] * w[1]];
-        let stage = |c: f64, a: &[f64; 3], pw: &[f64; 3]| {
+        let (g_half, g_h) = (g.map(|x| half * x), g.map(|x| h * x));
+        let stage = |c: f64, cg: &Vector3<f64>, a: &[f64; 3], pw: &[f64; 3]| {
             let mut out = [0.0; 3];
             for i in 0..3 {
-                out[i] = (w0[i] + c * a[i]) + (c * g[i]) * pw[i];
+                out[i] = (w0[i] + c * a[i]) + cg[i] * pw[i];
             }
             out
         };
         let pr1 = products(&w0);
-        let wa = stage(half, &at[0], &pr1);
+        let wa = stage(half, &g_half, &at[0], &pr1);
         let pr2 = products(&wa);
-        let wb = stage(half, &at[1], &pr2);
+        let wb = stage(half, &g_half, &at[1], &pr2);
         let pr3 = products(&wb);
-        let wc = stage(h, &at[1], &pr3);
+        let wc = stage(h, &g_h, &at[1], &pr3);
         let pr4 = products(&wc);
         // Ω₁ = Ω₀ + (h/6)·Σ weights·(τ/J + g∘P) = (Ω₀ + (h/6)·Σ τ/J) + (h/6)·g∘Σ P.
         let mut w1 = [0.0; 3];
@@ -343,19 +344,25 @@ impl Plant {
             let gyro_part = (sixth * g[i]) * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
             w1[i] = torque_part + gyro_part;
         }
-        // Kinematics: pure stage quaternions p = Ω/2 (vector parts).
-        let p = |w: &[f64; 3]| [0.5 * w[0], 0.5 * w[1], 0.5 * w[2]];
-        let (p1, p2, p3, p4) = (p(&w0), p(&wa), p(&wb), p(&wc));
-        let s_a = [1.0, half * p1[0], half * p1[1], half * p1[2]];
-        let t2 = mul_pure(&s_a, &p2);
-        let s_b = [1.0 + half * t2[0], half * t2[1], half * t2[2], half * t2[3]];
-        let t3 = mul_pure(&s_b, &p3);
-        let s_c = [1.0 + h * t3[0], h * t3[1], h * t3[2], h * t3[3]];
-        let t4 = mul_pure(&s_c, &p4);
+        // Kinematics with the stage rates Ω themselves (p = Ω/2, the ½ folded
+        // into the coefficients): t′ = 2·t.
+        let quarter = 0.5 * half;
+        let s_a = [1.0, quarter * w0[0], quarter * w0[1], quarter * w0[2]];
+        let t2 = mul_pure(&s_a, &wa);
+        let s_b = [
+            1.0 + quarter * t2[0],
+            quarter * t2[1],
+            quarter * t2[2],
+            quarter * t2[3],
+        ];
+        let t3 = mul_pure(&s_b, &wb);
+        let s_c = [1.0 + half * t3[0], half * t3[1], half * t3[2], half * t3[3]];
+        let t4 = mul_pure(&s_c, &wc);
+        let twelfth = 0.5 * sixth;
         let mut m = [1.0, 0.0, 0.0, 0.0];
         for i in 0..4 {
-            let p1i = if i == 0 { 0.0 } else { p1[i - 1] };
-            m[i] += sixth * (p1i + 2.0 * (t2[i] + t3[i]) + t4[i]);
+            let w0i = if i == 0 { 0.0 } else { w0[i - 1] };
+            m[i] += twelfth * (w0i + 2.0 * (t2[i] + t3[i]) + t4[i]);
         }
         let q0 = self.state.q_ib.quaternion().coords;
         let q1 = mul(&[q0[3], q0[0], q0[1], q0[2]], &m);

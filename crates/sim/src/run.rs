@@ -336,16 +336,9 @@ impl Simulation {
             for (m, tau_m) in tau_stages.iter_mut().enumerate().skip(1) {
                 *tau_m = self.torque_b_nm(m as f64 * grid, &w_stages[m], &out.u_applied);
             }
-            let mut plant = self.plant;
-            for j in 0..substeps as usize {
-                let taus = [
-                    tau_stages[2 * j],
-                    tau_stages[2 * j + 1],
-                    tau_stages[2 * j + 2],
-                ];
-                plant.step_rk4_timed(hp, &taus);
+            for taus in tau_stages.windows(3).step_by(2) {
+                self.plant.step_rk4_timed(hp, &[taus[0], taus[1], taus[2]]);
             }
-            self.plant = plant;
             if let Some(bank) = self.rotors.as_mut() {
                 bank.advance(h);
             }

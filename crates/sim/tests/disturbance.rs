@@ -434,19 +434,30 @@ fn stage_sampler_matches_direct_evaluation() {
         }],
         ..DisturbanceSettings::default()
     };
-    let d = Disturbance::build(&settings, 40.0, &[]).unwrap();
-    let (h, grid, count) = (1e-3, 2.5e-4, 5);
-    let mut sampler = d.stage_sampler(h, grid, count);
-    let mut out = vec![Vector3::zeros(); count];
-    let mut worst = 0.0_f64;
-    let steps: Vec<u64> = (0..30_000).chain([35_000, 35_001, 12]).collect();
-    for k in steps {
-        d.fill_stages(&mut sampler, k, &mut out);
-        for (m, w) in out.iter().enumerate() {
-            let t = k as f64 * h + m as f64 * grid;
-            worst = worst.max((w - d.value(t)).amax());
+    let only_sine = DisturbanceSettings {
+        sine: vec![SineSpec::eq48()],
+        ..DisturbanceSettings::default()
+    };
+    for (settings, steps) in [
+        (settings, 30_000),
+        (only_sine, 30_000),
+        (DisturbanceSettings::default(), 10),
+    ] {
+        let d = Disturbance::build(&settings, 40.0, &[]).unwrap();
+        let (h, grid, count) = (1e-3, 2.5e-4, 5);
+        let mut sampler = d.stage_sampler(h, grid, count);
+        // Stale values in the buffer must be overwritten.
+        let mut out = vec![Vector3::repeat(7.0); count];
+        let mut worst = 0.0_f64;
+        let steps: Vec<u64> = (0..steps).chain([35_000, 35_001, 12]).collect();
+        for k in steps {
+            d.fill_stages(&mut sampler, k, &mut out);
+            for (m, w) in out.iter().enumerate() {
+                let t = k as f64 * h + m as f64 * grid;
+                worst = worst.max((w - d.value(t)).amax());
+            }
         }
+        // Amplitudes up to 5000: 1e-9 absolute is 2e-13 relative.
+        assert!(worst < 1e-9, "largest difference {worst:e}");
     }
-    // Amplitudes up to 5000: 1e-9 absolute is 2e-13 relative.
-    assert!(worst < 1e-9, "largest difference {worst:e}");
 }
