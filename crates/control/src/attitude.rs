@@ -88,8 +88,8 @@ impl<T: Real> EulerAngles<T> {
     /// From the angles η, rad.
     #[inline]
     pub fn from_angles(eta_rad: &Vector3<T>) -> Self {
-        let (sin_phi, cos_phi) = eta_rad[0].sin_cos();
-        let (sin_theta, cos_theta) = eta_rad[1].sin_cos();
+        let (sin_phi, cos_phi) = eta_rad[0].sin_cos_libm();
+        let (sin_theta, cos_theta) = eta_rad[1].sin_cos_libm();
         Self {
             eta_rad: *eta_rad,
             sin_phi,
@@ -123,14 +123,14 @@ impl<T: Real> EulerAngles<T> {
         } else {
             r31
         };
-        let phi = r32.atan2(r33);
-        let eta_rad = Vector3::new(phi, -s.asin(), r21.atan2(r11));
+        let phi = r32.atan2_libm(r33);
+        let eta_rad = Vector3::new(phi, -s.asin_libm(), r21.atan2_libm(r11));
         let cos_theta = (r32 * r32 + r33 * r33).sqrt();
         let (sin_phi, cos_phi) = if cos_theta > T::lit(1e-6) {
             let inv = one / cos_theta;
             (r32 * inv, r33 * inv)
         } else {
-            phi.sin_cos()
+            phi.sin_cos_libm()
         };
         Self {
             eta_rad,
@@ -139,6 +139,26 @@ impl<T: Real> EulerAngles<T> {
             sin_theta: -s,
             cos_theta: if cos_theta > one { one } else { cos_theta },
         }
+    }
+
+    /// The Euler rates η̇ = W(η)·Ω (cos θ floored at `cos_theta_min` as in
+    /// [`EulerAngles::rate_matrix`]), written out: with b = sφ·Ω_y + cφ·Ω_z,
+    /// η̇ = (Ω_x + tθ·b, cφ·Ω_y − sφ·Ω_z, b/cθ). Returns η̇ and whether the
+    /// floor was active.
+    #[inline]
+    pub fn euler_rates(&self, omega_b_rad_s: &Vector3<T>, cos_theta_min: T) -> (Vector3<T>, bool) {
+        let guarded = !(self.cos_theta >= cos_theta_min);
+        let ctheta = if guarded {
+            cos_theta_min
+        } else {
+            self.cos_theta
+        };
+        let sec = T::one() / ctheta;
+        let (sphi, cphi) = (self.sin_phi, self.cos_phi);
+        let (p, q, r) = (omega_b_rad_s[0], omega_b_rad_s[1], omega_b_rad_s[2]);
+        let b = sphi * q + cphi * r;
+        let rates = Vector3::new(p + self.sin_theta * sec * b, cphi * q - sphi * r, b * sec);
+        (rates, guarded)
     }
 
     /// Whether every angle and trigonometric value is finite.
@@ -290,5 +310,20 @@ mod tests {
         assert!(e.is_finite());
         assert!((e.sin_phi.powi(2) + e.cos_phi.powi(2) - 1.0).abs() < 1e-12);
         assert!(e.cos_theta.abs() < 1e-6);
+    }
+
+    #[test]
+    fn written_out_rates_equal_the_matrix_product() {
+        for (eta, cmin) in [
+            (Vector3::new(0.3_f64, -0.7, 2.5), 0.1),
+            (Vector3::new(-2.9, 1.5, -0.4), 0.2),
+        ] {
+            let e = EulerAngles::from_angles(&eta);
+            let omega = Vector3::new(0.4, -1.3, 0.8);
+            let (w, g1) = e.rate_matrix(cmin);
+            let (rates, g2) = e.euler_rates(&omega, cmin);
+            assert_eq!(g1, g2);
+            assert_relative_eq!(rates, w * omega, epsilon = 1e-14);
+        }
     }
 }

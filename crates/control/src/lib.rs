@@ -108,11 +108,23 @@ pub use state::{ErrorState, ErrorStateAssembler};
 
 /// The scalar type of the flight code: `f32` on a microcontroller, `f64` in
 /// simulation. Anything nalgebra accepts as a real field and that is `Copy`.
+///
+/// The trigonometric functions of the step (`atan2`, `asin`, `sin_cos`) are
+/// taken from the `libm` crate on every target, not from the platform's math
+/// library, so a desktop simulation evaluates them with the same code, and
+/// gets the same bits, as the flight computer.
 pub trait Real: nalgebra::RealField + Copy {
     /// Converts an `f64` literal (a tuning constant) into this scalar.
     fn lit(x: f64) -> Self;
     /// Widens this scalar to `f64` (for coefficients computed once in double precision).
     fn to_f64(self) -> f64;
+    /// atan2(self, x) from `libm`.
+    fn atan2_libm(self, x: Self) -> Self;
+    /// asin(self) from `libm`.
+    fn asin_libm(self) -> Self;
+
+    /// (sin, cos)(self) from `libm`.
+    fn sin_cos_libm(self) -> (Self, Self);
 }
 
 impl Real for f32 {
@@ -124,6 +136,19 @@ impl Real for f32 {
     fn to_f64(self) -> f64 {
         f64::from(self)
     }
+    #[inline(always)]
+    fn atan2_libm(self, x: Self) -> Self {
+        libm::atan2f(self, x)
+    }
+    #[inline(always)]
+    fn asin_libm(self) -> Self {
+        libm::asinf(self)
+    }
+
+    #[inline(always)]
+    fn sin_cos_libm(self) -> (Self, Self) {
+        libm::sincosf(self)
+    }
 }
 
 impl Real for f64 {
@@ -134,5 +159,18 @@ impl Real for f64 {
     #[inline(always)]
     fn to_f64(self) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn atan2_libm(self, x: Self) -> Self {
+        libm::atan2(self, x)
+    }
+    #[inline(always)]
+    fn asin_libm(self) -> Self {
+        libm::asin(self)
+    }
+
+    #[inline(always)]
+    fn sin_cos_libm(self) -> (Self, Self) {
+        libm::sincos(self)
     }
 }

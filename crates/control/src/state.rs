@@ -109,9 +109,9 @@ impl<T: Real> ErrorStateAssembler<T> {
         r_rad: &Vector3<T>,
         r_dot_rad_s: &Vector3<T>,
     ) -> (ErrorState<T>, StateFlags) {
-        let (w, near_singularity) = attitude.rate_matrix(self.cos_theta_min);
+        let (eta_dot, near_singularity) = attitude.euler_rates(omega_b_rad_s, self.cos_theta_min);
         let x1 = attitude.eta_rad - r_rad;
-        let x2 = w * omega_b_rad_s - r_dot_rad_s;
+        let x2 = eta_dot - r_dot_rad_s;
         let integral_clamped = self
             .x3
             .iter()
