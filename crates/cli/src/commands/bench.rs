@@ -15,8 +15,9 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Runs to time; the fastest counts.
-    #[arg(long, value_name = "N", default_value_t = 3,
+    /// Runs to time; the fastest counts (on a shared machine the fastest of
+    /// many runs is the stable figure).
+    #[arg(long, value_name = "N", default_value_t = 10,
           value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
 }
