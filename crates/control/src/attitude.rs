@@ -147,18 +147,25 @@ impl<T: Real> EulerAngles<T> {
     /// floor was active.
     #[inline]
     pub fn euler_rates(&self, omega_b_rad_s: &Vector3<T>, cos_theta_min: T) -> (Vector3<T>, bool) {
+        let (sec, guarded) = self.guarded_sec_theta(cos_theta_min);
+        let (sphi, cphi) = (self.sin_phi, self.cos_phi);
+        let (p, q, r) = (omega_b_rad_s[0], omega_b_rad_s[1], omega_b_rad_s[2]);
+        let b = sphi * q + cphi * r;
+        let rates = Vector3::new(p + self.sin_theta * sec * b, cphi * q - sphi * r, b * sec);
+        (rates, guarded)
+    }
+
+    /// 1/cos θ with cos θ floored at `cos_theta_min` (the guard of Remark 5),
+    /// and whether the floor was active (also for a NaN cos θ).
+    #[inline(always)]
+    fn guarded_sec_theta(&self, cos_theta_min: T) -> (T, bool) {
         let guarded = !(self.cos_theta >= cos_theta_min);
         let ctheta = if guarded {
             cos_theta_min
         } else {
             self.cos_theta
         };
-        let sec = T::one() / ctheta;
-        let (sphi, cphi) = (self.sin_phi, self.cos_phi);
-        let (p, q, r) = (omega_b_rad_s[0], omega_b_rad_s[1], omega_b_rad_s[2]);
-        let b = sphi * q + cphi * r;
-        let rates = Vector3::new(p + self.sin_theta * sec * b, cphi * q - sphi * r, b * sec);
-        (rates, guarded)
+        (T::one() / ctheta, guarded)
     }
 
     /// Whether every angle and trigonometric value is finite.
@@ -178,14 +185,8 @@ impl<T: Real> EulerAngles<T> {
     #[inline]
     pub fn rate_matrix(&self, cos_theta_min: T) -> (Matrix3<T>, bool) {
         let (sphi, cphi, stheta) = (self.sin_phi, self.cos_phi, self.sin_theta);
-        let guarded = !(self.cos_theta >= cos_theta_min);
-        let ctheta = if guarded {
-            cos_theta_min
-        } else {
-            self.cos_theta
-        };
         // One division: 1/cos θ, then products.
-        let sec = T::one() / ctheta;
+        let (sec, guarded) = self.guarded_sec_theta(cos_theta_min);
         let ttheta = stheta * sec;
         let zero = T::zero();
         let w = Matrix3::new(

@@ -31,7 +31,8 @@
 //!
 //! ## Pieces
 //!
-//! - [`attitude`]: quaternion → Euler angles, W(η), the pitch-singularity guard
+//! - [`attitude`]: quaternion → Euler angles with their sines and cosines
+//!   ([`attitude::EulerAngles`]), W(η), the pitch-singularity guard
 //!   (Assumption 2, Remark 5).
 //! - [`state`]: assembly of x = (x1, x2, x3) with a clamped integral.
 //! - [`lqr`]: u_LQR = −K·x (eq. 22).

@@ -10,6 +10,11 @@
 //! | Euler accelerations | η̈ = W(η)·Ω̇ + Ẇ(η, η̇)·Ω |
 //! | invariants | H_i = R·J·Ω (inertial angular momentum), E = ½·Ωᵀ·J·Ω |
 //!
+//! Integration: classic RK4 ([`Plant::step_rk4`], any torque), or for a
+//! torque that depends on time only ([`Plant::step_rk4_timed`], what the
+//! simulator uses) the same RK4 step arranged so that the attitude update is
+//! one quaternion product (see its documentation).
+//!
 //! PAPER-NOTES: attitude is propagated singularity-free (quaternion); the Euler
 //! angles are outputs only. τ here is the *total* body torque, including any
 //! disturbance torque (the w of eq. 4) the caller adds. W is singular at
