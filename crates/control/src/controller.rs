@@ -192,6 +192,19 @@ impl<T: Real> Reference<T> {
         }
     }
 
+    /// The sum of all numbers (finite if they all are, barring overflow).
+    #[inline]
+    fn sum(&self) -> T {
+        match self {
+            Reference::Setpoint { p_rad, u_t } => p_rad.sum() + *u_t,
+            Reference::Trajectory {
+                r_rad,
+                r_dot_rad_s,
+                u_t,
+            } => r_rad.sum() + r_dot_rad_s.sum() + *u_t,
+        }
+    }
+
     fn is_finite(&self) -> bool {
         match self {
             Reference::Setpoint { p_rad, u_t } => {
@@ -374,8 +387,17 @@ impl<T: Real> AttitudeController<T> {
         let attitude = measurement.attitude.resolve();
         let omega = measurement.omega_b_rad_s;
         let dt_ok = dt_s.is_finite() && dt_s > T::zero();
-        let input_ok =
-            attitude.is_finite() && omega.iter().all(|x| x.is_finite()) && reference.is_finite();
+        // One test on the sum of all inputs: it is finite whenever they all
+        // are, unless finite values overflow, which the full test then settles.
+        let sum = attitude.eta_rad.sum()
+            + (attitude.sin_phi + attitude.cos_phi)
+            + (attitude.sin_theta + attitude.cos_theta)
+            + omega.sum()
+            + reference.sum();
+        let input_ok = sum.is_finite()
+            || (attitude.is_finite()
+                && omega.iter().all(|x| x.is_finite())
+                && reference.is_finite());
         if !input_ok {
             self.last.flags.invalid_input = true;
             self.last.flags.invalid_dt = !dt_ok;

@@ -190,6 +190,20 @@ fn bad_measurements_hold_the_last_command_and_raise_flags() {
     let bad_dt = c.step(&m, &r, 0.0);
     assert!(bad_dt.flags.invalid_dt && !bad_dt.flags.invalid_input);
     assert!(bad_dt.u.iter().all(|x| x.is_finite()));
+    // Infinite inputs are invalid, wherever they are; huge finite ones whose
+    // sum overflows are not.
+    let inf_ref = Reference::hold(Vector3::new(0.0, f64::INFINITY, 0.0), 5.2e7);
+    assert!(c.step(&m, &inf_ref, 1e-3).flags.invalid_input);
+    let opposite = Measurement {
+        omega_b_rad_s: Vector3::new(f64::INFINITY, f64::NEG_INFINITY, 0.0),
+        ..m
+    };
+    assert!(c.step(&opposite, &r, 1e-3).flags.invalid_input);
+    let huge = Measurement {
+        omega_b_rad_s: Vector3::new(1.0e308, 1.0e308, 0.0),
+        ..m
+    };
+    assert!(!c.step(&huge, &r, 1e-3).flags.invalid_input);
 }
 
 #[test]
