@@ -23,7 +23,7 @@ pub struct DesignSource {
     /// Use a built-in scenario (list them with `hexadob presets`).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
-    /// A scenario file (TOML) whose [vehicle] and [controller] are designed.
+    /// A scenario file (TOML) whose `[vehicle]` and `[controller]` are designed.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
 }
