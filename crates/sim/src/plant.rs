@@ -227,9 +227,18 @@ impl Plant {
         &self.inertia_kg_m2
     }
 
-    /// Eq. 4 at the current state for body torque `tau_b_nm`: Ω̇, rad/s².
+    /// Eq. 4 at the current state for body torque `tau_b_nm`: Ω̇, rad/s², in
+    /// the form the RK4 steps use, Ω̇_x = τ_x/J_xx + (J_yy − J_zz)/J_xx·Ω_y·Ω_z
+    /// and cyclically (equal to [`angular_acceleration_b`] up to rounding).
+    #[inline]
     pub fn angular_acceleration_b(&self, tau_b_nm: &Vector3<f64>) -> Vector3<f64> {
-        angular_acceleration_b(&self.inertia_kg_m2, &self.state.omega_b_rad_s, tau_b_nm)
+        let w = &self.state.omega_b_rad_s;
+        let (inv_j, g) = (&self.inv_inertia, &self.gyro);
+        Vector3::new(
+            tau_b_nm[0] * inv_j[0] + g[0] * (w[1] * w[2]),
+            tau_b_nm[1] * inv_j[1] + g[1] * (w[2] * w[0]),
+            tau_b_nm[2] * inv_j[2] + g[2] * (w[0] * w[1]),
+        )
     }
 
     /// Inertial angular momentum H_i = R·J·Ω of the current state, kg·m²/s.

@@ -24,7 +24,7 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
-use crate::plant::{angular_acceleration_b, euler_accelerations_at, AttitudeState, Plant};
+use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
 use crate::scenario::{ActuatorModel, Scenario};
 use crate::sensors::Sensors;
@@ -139,8 +139,6 @@ pub struct Simulation {
     truth: VehicleParams,
     /// s∘V(true vehicle), rad/s² per rad²/s².
     v_true: Vector3<f64>,
-    /// Diagonal of the true J, kg·m².
-    j_true: Vector3<f64>,
     /// J∘V of the true vehicle: torque per unit of u, N·m per rad²/s².
     jv_true: Vector3<f64>,
     /// 1/V^N per axis (V^N is the controller's model).
@@ -195,7 +193,6 @@ impl Simulation {
             sensors,
             truth,
             v_true,
-            j_true,
             jv_true: j_true.component_mul(&v_true),
             gain_scale,
             u_t: 6.0 * hover_sq,
@@ -294,7 +291,7 @@ impl Simulation {
 
             // Eq. 26 from the plant's own derivative at t_k.
             let tau = self.torque_b_nm(0.0, &w_stages[0], &out.u_applied);
-            let omega_dot = angular_acceleration_b(&self.j_true, &omega, &tau);
+            let omega_dot = self.plant.angular_acceleration_b(&tau);
             let eta_ddot = euler_accelerations_at(&attitude, &omega, &omega_dot);
             let x1_ddot = eta_ddot - out.r_ddot_rad_s2;
             let delta = x1_ddot.component_mul(&self.inv_v_nominal) - out.u_applied;
@@ -408,6 +405,7 @@ impl Simulation {
 }
 
 /// Wraps each angle to (−π, π].
+#[inline]
 fn wrap_angles(v: Vector3<f64>) -> Vector3<f64> {
     use std::f64::consts::PI;
     v.map(|a| {

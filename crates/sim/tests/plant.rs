@@ -116,6 +116,15 @@ fn angular_acceleration_is_eulers_equations() {
         (tau.z - (j.y - j.x) * w.x * w.y) / j.z,
     );
     assert_relative_eq!(got, expected, epsilon = 1e-12);
+    // The plant's own form (τ/J plus precomputed gyroscopic coefficients).
+    let plant = Plant::new(
+        j,
+        AttitudeState {
+            q_ib: UnitQuaternion::identity(),
+            omega_b_rad_s: w,
+        },
+    );
+    assert_relative_eq!(plant.angular_acceleration_b(&tau), expected, epsilon = 1e-12);
     // H_i = R J Ω and E = ½ Ωᵀ J Ω, written out.
     let s = AttitudeState {
         q_ib: quaternion_from_euler_zyx(&Vector3::new(0.1, 0.2, 0.3)),
