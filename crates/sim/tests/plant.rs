@@ -124,7 +124,11 @@ fn angular_acceleration_is_eulers_equations() {
             omega_b_rad_s: w,
         },
     );
-    assert_relative_eq!(plant.angular_acceleration_b(&tau), expected, epsilon = 1e-12);
+    assert_relative_eq!(
+        plant.angular_acceleration_b(&tau),
+        expected,
+        epsilon = 1e-12
+    );
     // H_i = R J Ω and E = ½ Ωᵀ J Ω, written out.
     let s = AttitudeState {
         q_ib: quaternion_from_euler_zyx(&Vector3::new(0.1, 0.2, 0.3)),
