@@ -1,19 +1,8 @@
 //! `hexadob bench`: closed-loop speed, as a table or one JSON object.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn hexadob(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("cannot run hexadob")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use common::{hexadob, stderr};
 
 /// Case 3 (observer, eq. 48 disturbance, V = 1.9 V^N) for 0.5 s.
 const SHORT: &str = r#"

@@ -2,7 +2,11 @@
 
 use hexadob_sim::Scenario;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+
+use common::{hexadob, stderr};
 
 const PAPER_PRESETS: [&str; 6] = [
     "paper-case1-hover",
@@ -13,20 +17,8 @@ const PAPER_PRESETS: [&str; 6] = [
     "paper-case3-aggressive",
 ];
 
-fn hexadob(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("cannot run hexadob")
-}
-
 fn stdout(out: &Output) -> String {
     String::from_utf8(out.stdout.clone()).expect("stdout is UTF-8")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// The preset's file in the repository.

@@ -4,23 +4,11 @@
 use hexadob_sim::run::{ROTOR_COLUMNS, TIMESERIES_COLUMNS};
 use hexadob_sim::Scenario;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn hexadob(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("cannot run hexadob")
-}
+mod common;
 
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use common::{hexadob, stderr, stdout};
 
 fn assert_ok(out: &Output) {
     assert_eq!(
