@@ -9,10 +9,9 @@
 
 use crate::error::SimError;
 use crate::scenario::{ActuatorModel, ControllerKind, ObserverStartName, Precision, Scenario};
-use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{
-    Attitude, AttitudeController, ControllerSettings, FeedbackLaw, Measurement, MixerLimits,
-    ObserverSettings, ObserverStart, PidGains, Real, Reference, RotorGeometry,
+    AttitudeController, ControllerSettings, FeedbackLaw, MixerLimits, ObserverSettings,
+    ObserverStart, PidGains, Real, RotorGeometry,
 };
 use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
@@ -83,30 +82,6 @@ impl ControllerDesign {
     }
 }
 
-/// What the simulator needs from one controller step, in f64 whatever the
-/// flight code's precision.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepOutput {
-    /// u (eq. 18).
-    pub u: Vector3<f64>,
-    /// The input delivered after the mixer.
-    pub u_applied: Vector3<f64>,
-    /// Commanded ω_i².
-    pub omega_sq: [f64; 6],
-    /// Δ̂ (eq. 30).
-    pub delta_hat: Vector3<f64>,
-    /// r.
-    pub r_rad: Vector3<f64>,
-    /// r̈.
-    pub r_ddot_rad_s2: Vector3<f64>,
-    /// The mixer limited thrust or torque.
-    pub thrust_or_torque_limited: bool,
-    /// Rotors whose demand lay outside the limits (bit mask).
-    pub saturated_rotors: u8,
-    /// The controller's pitch-singularity flag.
-    pub near_singularity: bool,
-}
-
 /// The flight controller in the scenario's precision.
 #[derive(Debug, Clone)]
 pub enum FlightController {
@@ -152,44 +127,6 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
     }
 }
 
-#[inline(always)]
-fn step_generic<T: Real>(
-    c: &mut AttitudeController<T>,
-    attitude: &EulerAngles<f64>,
-    omega: &Vector3<f64>,
-    p: &Vector3<f64>,
-    u_t: f64,
-    h: f64,
-) -> StepOutput {
-    let m = Measurement {
-        attitude: Attitude::Resolved(EulerAngles {
-            eta_rad: attitude.eta_rad.map(T::lit),
-            sin_phi: T::lit(attitude.sin_phi),
-            cos_phi: T::lit(attitude.cos_phi),
-            sin_theta: T::lit(attitude.sin_theta),
-            cos_theta: T::lit(attitude.cos_theta),
-        }),
-        omega_b_rad_s: omega.map(T::lit),
-    };
-    let cmd = c.step(&m, &Reference::hold(p.map(T::lit), T::lit(u_t)), T::lit(h));
-    let w = |v: Vector3<T>| v.map(|x| x.to_f64());
-    let mut omega_sq = [0.0; 6];
-    for (o, x) in omega_sq.iter_mut().zip(cmd.omega_sq.iter()) {
-        *o = x.to_f64();
-    }
-    StepOutput {
-        u: w(cmd.u),
-        u_applied: w(cmd.u_applied),
-        omega_sq,
-        delta_hat: w(cmd.delta_hat),
-        r_rad: w(cmd.reference.r_rad),
-        r_ddot_rad_s2: w(cmd.reference.r_ddot_rad_s2),
-        thrust_or_torque_limited: cmd.flags.thrust_limited || cmd.flags.torque_limited(),
-        saturated_rotors: cmd.flags.saturated_rotors,
-        near_singularity: cmd.flags.near_singularity,
-    }
-}
-
 impl FlightController {
     /// Builds the flight code for a scenario and its design.
     pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
@@ -204,22 +141,5 @@ impl FlightController {
                 AttitudeController::new(settings::<f32>(scenario, design)).map_err(err)?,
             )),
         })
-    }
-
-    /// One controller step with the measured attitude (η with its sines and
-    /// cosines), Ω, setpoint p (rad) and collective u_T.
-    #[inline]
-    pub fn step(
-        &mut self,
-        attitude: &EulerAngles<f64>,
-        omega: &Vector3<f64>,
-        p: &Vector3<f64>,
-        u_t: f64,
-        h: f64,
-    ) -> StepOutput {
-        match self {
-            Self::F64(c) => step_generic(c, attitude, omega, p, u_t, h),
-            Self::F32(c) => step_generic(c, attitude, omega, p, u_t, h),
-        }
     }
 }

@@ -596,24 +596,28 @@ impl Disturbance {
         for c in &self.components {
             if let Component::Sine(s) = c {
                 let rotation = |dt: f64| {
-                    let mut r = [(0.0, 1.0); 3];
-                    for (j, rj) in r.iter_mut().enumerate() {
-                        *rj = (s.frequency_rad_s[j] * dt).sin_cos();
+                    let mut sin = [0.0; 3];
+                    let mut cos = [1.0; 3];
+                    for j in 0..3 {
+                        (sin[j], cos[j]) = (s.frequency_rad_s[j] * dt).sin_cos();
                     }
-                    r
+                    (sin, cos)
                 };
                 let offset = |dt: f64| {
-                    let r = rotation(dt);
+                    let (sin, cos) = rotation(dt);
                     StageOffset {
-                        sin: r.map(|x| x.0),
-                        cos: r.map(|x| x.1),
+                        a_sin: std::array::from_fn(|j| s.amplitude[j] * sin[j]),
+                        a_cos: std::array::from_fn(|j| s.amplitude[j] * cos[j]),
                     }
                 };
+                let (step_sin, step_cos) = rotation(step_s);
                 sines.push(SinePhasor {
                     spec: *s,
                     offsets: (0..count).map(|m| offset(m as f64 * dt_grid_s)).collect(),
-                    step: rotation(step_s),
-                    at: [(0.0, 1.0); 3],
+                    step_sin,
+                    step_cos,
+                    at_sin: [0.0; 3],
+                    at_cos: [1.0; 3],
                 });
             }
         }
@@ -665,53 +669,60 @@ impl Disturbance {
             && k % StageSampler::RESYNC_STEPS != 0;
         sampler.at_step = Some(k);
         for sine in &mut sampler.sines {
-            // A·sin(ω·t_k + φ) and A·cos(ω·t_k + φ) per axis.
-            let mut a_sin = [0.0; 3];
-            let mut a_cos = [0.0; 3];
-            for j in 0..3 {
-                let (sk, ck) = if rotate {
-                    let (s0, c0) = sine.at[j];
-                    let (sr, cr) = sine.step[j];
-                    (s0 * cr + c0 * sr, c0 * cr - s0 * sr)
-                } else {
-                    (sine.spec.frequency_rad_s[j] * t_k_s + sine.spec.phase_rad[j]).sin_cos()
-                };
-                sine.at[j] = (sk, ck);
-                a_sin[j] = sine.spec.amplitude[j] * sk;
-                a_cos[j] = sine.spec.amplitude[j] * ck;
+            // (sin, cos)(ω·t_k + φ) per axis.
+            if rotate {
+                let (s0, c0) = (sine.at_sin, sine.at_cos);
+                let (sr, cr) = (&sine.step_sin, &sine.step_cos);
+                for j in 0..3 {
+                    sine.at_sin[j] = s0[j] * cr[j] + c0[j] * sr[j];
+                    sine.at_cos[j] = c0[j] * cr[j] - s0[j] * sr[j];
+                }
+            } else {
+                for j in 0..3 {
+                    let angle = sine.spec.frequency_rad_s[j] * t_k_s + sine.spec.phase_rad[j];
+                    (sine.at_sin[j], sine.at_cos[j]) = angle.sin_cos();
+                }
             }
-            for (o, offset) in out.iter_mut().zip(&sine.offsets[..n]) {
-                let w = Vector3::new(
-                    a_sin[0] * offset.cos[0] + a_cos[0] * offset.sin[0],
-                    a_sin[1] * offset.cos[1] + a_cos[1] * offset.sin[1],
-                    a_sin[2] * offset.cos[2] + a_cos[2] * offset.sin[2],
-                );
-                *o = if assign { w } else { *o + w };
+            // A·sin(ω·(t_k + m·Δ) + φ) = sin(·)·A·cos(ω·m·Δ) + cos(·)·A·sin(ω·m·Δ).
+            let (sk, ck) = (&sine.at_sin, &sine.at_cos);
+            let value = |offset: &StageOffset| {
+                Vector3::new(
+                    sk[0] * offset.a_cos[0] + ck[0] * offset.a_sin[0],
+                    sk[1] * offset.a_cos[1] + ck[1] * offset.a_sin[1],
+                    sk[2] * offset.a_cos[2] + ck[2] * offset.a_sin[2],
+                )
+            };
+            let stages = out.iter_mut().zip(&sine.offsets);
+            if assign {
+                stages.for_each(|(o, offset)| *o = value(offset));
+            } else {
+                stages.for_each(|(o, offset)| *o += value(offset));
             }
             assign = false;
         }
     }
 }
 
-/// (sin, cos) of ω·m·Δ per axis for one stage m.
+/// A·(sin, cos)(ω·m·Δ) per axis for one stage m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct StageOffset {
-    sin: [f64; 3],
-    cos: [f64; 3],
+    a_sin: [f64; 3],
+    a_cos: [f64; 3],
 }
 
 /// One sine component's phasor for [`Disturbance::fill_stages`].
 #[derive(Debug, Clone, PartialEq)]
 struct SinePhasor {
     spec: SineSpec,
-    /// Per stage m: (sin, cos)(ω·m·Δ) per axis.
+    /// Per stage m: A·(sin, cos)(ω·m·Δ) per axis.
     offsets: Vec<StageOffset>,
     /// (sin, cos)(ω·step) per axis.
-    step: [(f64, f64); 3],
+    step_sin: [f64; 3],
+    step_cos: [f64; 3],
     /// (sin, cos)(ω·t_k + φ) per axis at the last step filled.
-    at: [(f64, f64); 3],
+    at_sin: [f64; 3],
+    at_cos: [f64; 3],
 }
-
 /// State of [`Disturbance::fill_stages`]: stage offsets and sine phasors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StageSampler {

@@ -30,6 +30,7 @@ use crate::scenario::{ActuatorModel, Scenario};
 use crate::sensors::Sensors;
 use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
+use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::time::Instant;
 
@@ -128,9 +129,16 @@ pub struct RunOutput {
 /// A scenario ready to run.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    scenario: Scenario,
     design: ControllerDesign,
     controller: FlightController,
+    world: World,
+}
+
+/// Everything outside the flight computer: the vehicle, its actuators, the
+/// disturbance, the sensors and the scenario that sets them up.
+#[derive(Debug, Clone)]
+struct World {
+    scenario: Scenario,
     plant: Plant,
     rotors: Option<RotorBank>,
     disturbance: Disturbance,
@@ -183,19 +191,21 @@ impl Simulation {
             Disturbance::build(&scenario.disturbance, sim.duration_s + 2.0 * h, series)?;
         let sensors = Sensors::new(&scenario.sensors)?;
         Ok(Self {
-            scenario: scenario.clone(),
-            inv_v_nominal: scenario.vehicle.v_diag().map(|v| 1.0 / v),
             design,
             controller,
-            plant,
-            rotors,
-            disturbance,
-            sensors,
-            truth,
-            v_true,
-            jv_true: j_true.component_mul(&v_true),
-            gain_scale,
-            u_t: 6.0 * hover_sq,
+            world: World {
+                scenario: scenario.clone(),
+                inv_v_nominal: scenario.vehicle.v_diag().map(|v| 1.0 / v),
+                plant,
+                rotors,
+                disturbance,
+                sensors,
+                truth,
+                v_true,
+                jv_true: j_true.component_mul(&v_true),
+                gain_scale,
+                u_t: 6.0 * hover_sq,
+            },
         })
     }
 
@@ -206,42 +216,75 @@ impl Simulation {
 
     /// The scenario.
     pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        &self.world.scenario
     }
 
     /// The true vehicle's input gain s∘V(true), the V the plant really has.
     pub fn v_true(&self) -> Vector3<f64> {
-        self.v_true
-    }
-
-    /// Body torque at stage m of the step that started at `t_k` (time
-    /// t_k + m·Δ, Δ = half a plant step), with w(t) taken from `w_stages[m]`, N·m.
-    #[inline]
-    fn torque_b_nm(
-        &self,
-        elapsed_s: f64,
-        w: &Vector3<f64>,
-        u_applied: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let (w_in, w_tq) = match self.disturbance.entry() {
-            Entry::Input => (*w, Vector3::zeros()),
-            Entry::Torque => (Vector3::zeros(), *w),
-        };
-        let actuators = match &self.rotors {
-            None => self.jv_true.component_mul(u_applied),
-            Some(bank) => {
-                let omega_sq = bank.omega_sq_at(elapsed_s);
-                self.gain_scale
-                    .component_mul(&self.truth.rotor_torques_b_nm(&omega_sq))
-            }
-        };
-        actuators + self.jv_true.component_mul(&w_in) + w_tq
+        self.world.v_true
     }
 
     /// Runs the scenario. With `record`, every `output_every`-th sample is
     /// kept; `progress` is called with the fraction done about a hundred times.
-    pub fn run(
+    pub fn run(&mut self, record: bool, progress: impl FnMut(f64)) -> Result<RunOutput, SimError> {
+        // One loop per precision of the flight code, so that an f64
+        // controller's command is read in place.
+        match &mut self.controller {
+            FlightController::F64(c) => self.world.run(c, record, progress),
+            FlightController::F32(c) => self.world.run(c, record, progress),
+        }
+    }
+}
+
+impl World {
+    /// Body torques at the stage times t_k + m·`grid_s` of one controller
+    /// step, N·m: `tau[m]` with w(t) from `w[m]` and the held input
+    /// `u_applied` (ideal actuation) or the rotor bank's ω²(t).
+    #[inline]
+    fn fill_torques_b_nm(
+        &self,
+        grid_s: f64,
+        u_applied: &Vector3<f64>,
+        w: &[Vector3<f64>],
+        tau: &mut [Vector3<f64>],
+    ) {
+        let entry = self.disturbance.entry();
+        match &self.rotors {
+            None => {
+                // τ = J·V·u (+ J·V·w for input entry, + w for torque entry).
+                let base = self.jv_true.component_mul(u_applied);
+                match entry {
+                    Entry::Input => {
+                        for (t, w) in tau.iter_mut().zip(w) {
+                            *t = base + self.jv_true.component_mul(w);
+                        }
+                    }
+                    Entry::Torque => {
+                        for (t, w) in tau.iter_mut().zip(w) {
+                            *t = base + w;
+                        }
+                    }
+                }
+            }
+            Some(bank) => {
+                for (m, (t, w)) in tau.iter_mut().zip(w).enumerate() {
+                    let omega_sq = bank.omega_sq_at(m as f64 * grid_s);
+                    let rotors = self
+                        .gain_scale
+                        .component_mul(&self.truth.rotor_torques_b_nm(&omega_sq));
+                    *t = match entry {
+                        Entry::Input => rotors + self.jv_true.component_mul(w),
+                        Entry::Torque => rotors + w,
+                    };
+                }
+            }
+        }
+    }
+
+    /// The closed loop with `controller`, the flight code in precision `T`.
+    fn run<T: Real>(
         &mut self,
+        controller: &mut AttitudeController<T>,
         record: bool,
         mut progress: impl FnMut(f64),
     ) -> Result<RunOutput, SimError> {
@@ -270,8 +313,19 @@ impl Simulation {
         // η with its sines and cosines, read off the quaternion (eq. 1).
         let mut attitude = self.plant.state.euler_angles();
 
+        // The metrics of step k are added during step k + 1 (see below).
+        let mut pending: Option<MetricSample> = None;
+
         for k in 0..steps {
             let t_k = k as f64 * h;
+            // Work that does not need η(k) comes first, so that it runs while
+            // the attitude extraction (atan2, asin) of the last step completes.
+            self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
+            let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
+            if let Some(sample) = pending.take() {
+                acc.add(&sample);
+            }
+
             let eta = attitude.eta_rad;
             let omega = self.plant.state.omega_b_rad_s;
             let (measured, omega_meas) = if perfect_sensors {
@@ -280,33 +334,39 @@ impl Simulation {
                 let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
                 (EulerAngles::from_angles(&eta_meas), omega_meas)
             };
-            let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
-            let out = self
-                .controller
-                .step(&measured, &omega_meas, &p, self.u_t, h);
+            let cmd = controller.step(
+                &Measurement {
+                    attitude: Attitude::Resolved(euler_in_precision(&measured)),
+                    omega_b_rad_s: omega_meas.map(T::lit),
+                },
+                &Reference::hold(p.map(T::lit), T::lit(self.u_t)),
+                T::lit(h),
+            );
+            let out = CommandView::new(cmd);
             if let Some(bank) = self.rotors.as_mut() {
-                bank.command(&out.omega_sq);
+                bank.command(&cmd.omega_sq.map(T::to_f64));
             }
-            self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
+            // The torque depends on time only over [t_k, t_k + h]: it is
+            // evaluated once per stage time and shared by neighbouring substeps.
+            self.fill_torques_b_nm(grid, &out.u_applied, &w_stages, &mut tau_stages);
 
             // Eq. 26 from the plant's own derivative at t_k.
-            let tau = self.torque_b_nm(0.0, &w_stages[0], &out.u_applied);
-            let omega_dot = self.plant.angular_acceleration_b(&tau);
+            let omega_dot = self.plant.angular_acceleration_b(&tau_stages[0]);
             let eta_ddot = euler_accelerations_at(&attitude, &omega, &omega_dot);
             let x1_ddot = eta_ddot - out.r_ddot_rad_s2;
             let delta = x1_ddot.component_mul(&self.inv_v_nominal) - out.u_applied;
 
             let err_rad = wrap_angles(eta - out.r_rad);
             let err_deg = err_rad.map(f64::to_degrees);
-            acc.add(&MetricSample {
+            pending = Some(MetricSample {
                 t_s: t_k,
                 err_deg: err_deg.into(),
                 delta_hat: out.delta_hat.into(),
                 delta: delta.into(),
                 u: out.u.into(),
-                saturated: out.thrust_or_torque_limited,
-                rotor_limited: out.saturated_rotors != 0,
-                near_singularity: out.near_singularity,
+                saturated: cmd.flags.thrust_limited || cmd.flags.torque_limited(),
+                rotor_limited: cmd.flags.saturated_rotors != 0,
+                near_singularity: cmd.flags.near_singularity,
             });
             if record && k % output_every == 0 {
                 samples.push(Sample {
@@ -326,13 +386,7 @@ impl Simulation {
                 });
             }
 
-            // Plant over [t_k, t_k + h]: the torque depends on time only, so
-            // it is evaluated once per stage time t_k + m·hp/2 (m = 0 is the
-            // τ of eq. 26 above) and shared by neighbouring substeps.
-            tau_stages[0] = tau;
-            for (m, tau_m) in tau_stages.iter_mut().enumerate().skip(1) {
-                *tau_m = self.torque_b_nm(m as f64 * grid, &w_stages[m], &out.u_applied);
-            }
+            // Plant over [t_k, t_k + h].
             for taus in tau_stages.windows(3).step_by(2) {
                 self.plant.step_rk4_timed(hp, &[taus[0], taus[1], taus[2]]);
             }
@@ -344,6 +398,9 @@ impl Simulation {
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }
+        }
+        if let Some(sample) = pending {
+            acc.add(&sample);
         }
         progress(1.0);
         let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
@@ -401,6 +458,42 @@ impl Simulation {
             });
         }
         Ok(())
+    }
+}
+
+/// η with its sines and cosines in the flight code's precision.
+#[inline(always)]
+fn euler_in_precision<T: Real>(a: &EulerAngles<f64>) -> EulerAngles<T> {
+    EulerAngles {
+        eta_rad: a.eta_rad.map(T::lit),
+        sin_phi: T::lit(a.sin_phi),
+        cos_phi: T::lit(a.cos_phi),
+        sin_theta: T::lit(a.sin_theta),
+        cos_theta: T::lit(a.cos_theta),
+    }
+}
+
+/// The numbers of a [`Command`] that the loop uses, in f64 (in place for an
+/// f64 controller: the conversions are then the identity).
+struct CommandView {
+    u: Vector3<f64>,
+    u_applied: Vector3<f64>,
+    delta_hat: Vector3<f64>,
+    r_rad: Vector3<f64>,
+    r_ddot_rad_s2: Vector3<f64>,
+}
+
+impl CommandView {
+    #[inline(always)]
+    fn new<T: Real>(cmd: &Command<T>) -> Self {
+        let f = |v: &Vector3<T>| v.map(T::to_f64);
+        Self {
+            u: f(&cmd.u),
+            u_applied: f(&cmd.u_applied),
+            delta_hat: f(&cmd.delta_hat),
+            r_rad: f(&cmd.reference.r_rad),
+            r_ddot_rad_s2: f(&cmd.reference.r_ddot_rad_s2),
+        }
     }
 }
 
