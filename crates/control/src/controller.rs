@@ -27,7 +27,7 @@ use crate::pid::{PidGains, PidLaw};
 use crate::prefilter::{FilteredReference, Prefilter};
 use crate::state::{ErrorState, ErrorStateAssembler};
 use crate::{Discretization, Real};
-use nalgebra::{SMatrix, Vector3, Vector4};
+use nalgebra::{SMatrix, Vector3};
 
 /// The state-feedback part of eq. 18.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -271,8 +271,9 @@ pub struct Command<T: Real> {
     pub u_applied: Vector3<T>,
     /// The collective the rotors deliver, rad²/s².
     pub u_t: T,
-    /// Rotor speeds squared ω_i², rad²/s² (eq. 8–10 inverted); with ideal
-    /// actuation the unconstrained minimum-norm allocation, for information.
+    /// Rotor speeds squared ω_i² from the mixer, rad²/s² (eqs. 8–10
+    /// inverted); all zero with ideal actuation, where no rotor is modelled
+    /// (a [`Mixer`] allocates (u_T, u) when the numbers are wanted).
     pub omega_sq: [T; ROTORS],
     /// Δ̂ = G(s)·Δ = −u_dist (eq. 30), in the units of u; tracked even with the
     /// compensation disabled.
@@ -318,8 +319,6 @@ pub struct AttitudeController<T: Real> {
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
     mixer: Option<Mixer<T>>,
-    /// M⁺ of the eq. 9 hexarotor, for the informational ω² of ideal actuation.
-    ideal_pinv: SMatrix<T, ROTORS, 4>,
     started: bool,
     last: Command<T>,
 }
@@ -335,7 +334,6 @@ impl<T: Real> AttitudeController<T> {
             assembler: parts.assembler,
             prefilter: parts.prefilter,
             mixer: parts.mixer,
-            ideal_pinv: hexarotor_pseudo_inverse(),
             started: false,
             last: Command::idle(T::zero()),
         })
@@ -463,12 +461,7 @@ impl<T: Real> AttitudeController<T> {
                 flags.roll_pitch_limited = a.roll_pitch_limited;
                 (a.u, a.u_t, a.omega_sq)
             }
-            None => {
-                let w = self.ideal_pinv * Vector4::new(u_t_request, u[0], u[1], u[2]);
-                let mut omega_sq = [T::zero(); ROTORS];
-                omega_sq.copy_from_slice(w.as_slice());
-                (u, u_t_request, omega_sq)
-            }
+            None => (u, u_t_request, [T::zero(); ROTORS]),
         };
 
         // 7. Observer (eqs. 31-32) and integral, with what reached the actuators.
@@ -499,23 +492,4 @@ impl<T: Real> AttitudeController<T> {
     pub fn last_command(&self) -> &Command<T> {
         &self.last
     }
-}
-
-/// M⁺ = Mᵀ·diag(1/6, 1/3, 1/3, 1/6) of the eq. 9 hexarotor (the rows of M are
-/// orthogonal with squared norms 6, 3, 3, 6).
-fn hexarotor_pseudo_inverse<T: Real>() -> SMatrix<T, ROTORS, 4> {
-    let m = crate::mixer::effectiveness(&RotorGeometry::<T>::hexarotor_eq9());
-    let w = Vector4::new(
-        T::lit(1.0 / 6.0),
-        T::lit(1.0 / 3.0),
-        T::lit(1.0 / 3.0),
-        T::lit(1.0 / 6.0),
-    );
-    let mut pinv = m.transpose();
-    for c in 0..4 {
-        for r in 0..ROTORS {
-            pinv[(r, c)] *= w[c];
-        }
-    }
-    pinv
 }

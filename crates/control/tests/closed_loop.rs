@@ -278,3 +278,41 @@ fn mixer_saturation_is_reported_and_observer_sees_applied_input() {
         assert!((2000.0f64.powi(2) - 1e-6..=3200.0f64.powi(2) + 1e-6).contains(&w));
     }
 }
+
+#[test]
+fn rotor_speeds_come_from_the_mixer_only() {
+    let m = Measurement {
+        attitude: Attitude::Euler {
+            eta_rad: Vector3::new(0.01, -0.02, 0.03),
+        },
+        omega_b_rad_s: Vector3::zeros(),
+    };
+    let u_t = 6.0 * 2946.0f64.powi(2);
+    let reference = Reference::hold(Vector3::zeros(), u_t);
+    // Ideal actuation: u reaches the vehicle as commanded, no rotor is modelled.
+    let mut ideal = AttitudeController::new(settings(true)).unwrap();
+    let cmd = ideal.step(&m, &reference, 1e-3);
+    assert_eq!(cmd.omega_sq, [0.0; 6]);
+    assert_eq!(cmd.u_applied, cmd.u);
+    assert_eq!(cmd.u_t, u_t);
+    // With the mixer the six ω² lie within the limits and deliver the
+    // collective the command reports (eq. 8).
+    let mut s = settings(true);
+    s.mixer = Some((
+        RotorGeometry::hexarotor_eq9(),
+        MixerLimits {
+            speed_min_rad_s: 1000.0,
+            speed_max_rad_s: 6000.0,
+        },
+    ));
+    let mut mixed = AttitudeController::new(s).unwrap();
+    let cmd = mixed.step(&m, &reference, 1e-3);
+    let sum: f64 = cmd.omega_sq.iter().sum();
+    assert!(
+        (sum - cmd.u_t).abs() < 1e-9 * cmd.u_t,
+        "Σω² = {sum}, u_T = {}",
+        cmd.u_t
+    );
+    let limits = 1000.0f64.powi(2) * (1.0 - 1e-12)..=6000.0f64.powi(2) * (1.0 + 1e-12);
+    assert!(cmd.omega_sq.iter().all(|w| limits.contains(w)));
+}
