@@ -310,6 +310,7 @@ impl World {
         let mut w_stages = vec![Vector3::zeros(); stages];
         let mut tau_stages = vec![Vector3::zeros(); stages];
         let perfect_sensors = self.sensors.is_perfect();
+        let mut setpoints = self.scenario.reference.setpoint_schedule(h);
         // η with its sines and cosines, read off the quaternion (eq. 1).
         let mut attitude = self.plant.state.euler_angles();
 
@@ -321,7 +322,7 @@ impl World {
             // Work that does not need η(k) comes first, so that it runs while
             // the attitude extraction (atan2, asin) of the last step completes.
             self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
-            let p = Vector3::from(self.scenario.reference.setpoint_rad(t_k));
+            let p = Vector3::from(setpoints.at(k));
             if let Some(sample) = pending.take() {
                 acc.add(&sample);
             }

@@ -258,11 +258,80 @@ impl ReferenceSection {
         p
     }
 
+    /// p(t_k) at the samples t_k = k·`step_s`, cheaply: see [`SetpointSchedule`].
+    pub fn setpoint_schedule(&self, step_s: f64) -> SetpointSchedule {
+        SetpointSchedule {
+            reference: *self,
+            step_s,
+            value: [0.0; 3],
+            valid: None,
+        }
+    }
+
     /// The largest |pitch| the setpoint can ask for, deg.
     pub fn max_abs_pitch_deg(&self) -> f64 {
         match self.kind {
             ReferenceKind::Hover => self.attitude_deg[1].abs(),
             ReferenceKind::Square => self.attitude_deg[1].abs() + self.amplitude_deg[1].abs(),
+        }
+    }
+}
+
+/// p(t_k) at the controller samples t_k = k·h, equal to
+/// [`ReferenceSection::setpoint_rad`]`(k·h)` for every k, bit for bit.
+///
+/// The square waves of eq. 47 are constant between their edges, where
+/// (t + phase) crosses a multiple of half a period. The value read at a sample
+/// is kept for the samples before the next edge less a margin of 10⁻⁹ of the
+/// times involved, far beyond the rounding of (t + phase)/period; from there
+/// each sample is evaluated afresh. As (t + phase)/period is monotonic in t
+/// in floating point too, the kept value is the one `setpoint_rad` returns.
+#[derive(Debug, Clone)]
+pub struct SetpointSchedule {
+    reference: ReferenceSection,
+    step_s: f64,
+    value: [f64; 3],
+    /// The samples k (first, last) known to have `value`.
+    valid: Option<(u64, u64)>,
+}
+
+impl SetpointSchedule {
+    /// p(t_k), rad, at sample `k`.
+    #[inline]
+    pub fn at(&mut self, k: u64) -> [f64; 3] {
+        if let Some((first, last)) = self.valid {
+            if first <= k && k <= last {
+                return self.value;
+            }
+        }
+        let t_s = k as f64 * self.step_s;
+        self.value = self.reference.setpoint_rad(t_s);
+        self.valid = Some((k, self.last_sample_before_edge(k, t_s)));
+        self.value
+    }
+
+    /// The last sample at or after `k` that lies safely before the next edge.
+    fn last_sample_before_edge(&self, k: u64, t_s: f64) -> u64 {
+        let r = &self.reference;
+        if r.kind == ReferenceKind::Hover {
+            return u64::MAX;
+        }
+        let mut safe_until_s = f64::INFINITY;
+        for i in 0..3 {
+            let (period, phase) = (r.period_s[i], r.phase_s[i]);
+            let half_cycles = floor(2.0 * ((t_s + phase) / period));
+            let edge_s = (half_cycles + 1.0) * (0.5 * period) - phase;
+            let margin_s = 1e-9 * (period + t_s.abs() + phase.abs());
+            safe_until_s = safe_until_s.min(edge_s - margin_s);
+        }
+        let last = floor(safe_until_s / self.step_s);
+        if last.is_nan() || last <= k as f64 {
+            // At an edge (or NaN): this sample only.
+            k
+        } else if last >= u64::MAX as f64 {
+            u64::MAX
+        } else {
+            last as u64
         }
     }
 }
@@ -703,7 +772,53 @@ impl Scenario {
 
 #[cfg(test)]
 mod tests {
-    use super::floor;
+    use super::{floor, ReferenceKind, ReferenceSection};
+
+    /// Every sample of the schedule against `setpoint_rad` itself, bit for bit,
+    /// with edges on samples (period 8 s at 1 kHz), between samples, and a
+    /// negative phase.
+    #[test]
+    fn setpoint_schedule_equals_the_setpoint_at_every_sample() {
+        let cases = [
+            ([8.0, 8.0, 16.0], [0.0, 0.0, 0.0], 1e-3, 40_000),
+            ([0.37, 1.1, 2.5], [0.123_4, -2.5, 0.0], 1e-3, 40_000),
+            ([0.002, 0.003, 0.005], [0.0, 0.001, -0.000_5], 1e-3, 5_000),
+            ([1.0, 2.0, 3.0], [0.25, 0.5, 0.75], 1.0 / 3000.0, 60_000),
+        ];
+        for (period_s, phase_s, h, steps) in cases {
+            let reference = ReferenceSection {
+                kind: ReferenceKind::Square,
+                attitude_deg: [1.0, -2.0, 3.0],
+                amplitude_deg: [20.0, 20.0, 30.0],
+                period_s,
+                phase_s,
+                prefilter_time_constant_s: [1.0; 3],
+            };
+            let mut schedule = reference.setpoint_schedule(h);
+            let mut changes = 0;
+            let mut last = None;
+            for k in 0..steps {
+                let want = reference.setpoint_rad(k as f64 * h);
+                let got = schedule.at(k);
+                assert_eq!(
+                    got.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "period {period_s:?} phase {phase_s:?} h {h} k {k}"
+                );
+                if last != Some(got) {
+                    changes += 1;
+                    last = Some(got);
+                }
+            }
+            assert!(changes > 2, "the waves switch ({changes} values)");
+        }
+        // Hover: one value for ever; a jump back re-evaluates.
+        let hover = ReferenceSection::default();
+        let mut schedule = hover.setpoint_schedule(1e-3);
+        assert_eq!(schedule.at(5), hover.setpoint_rad(5e-3));
+        assert_eq!(schedule.at(1), hover.setpoint_rad(1e-3));
+        assert_eq!(schedule.at(u64::MAX - 1), hover.setpoint_rad(1e-3));
+    }
 
     #[test]
     fn fast_floor_equals_the_library_floor() {
