@@ -323,8 +323,8 @@ impl World {
             // the attitude extraction (atan2, asin) of the last step completes.
             self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
             let p = Vector3::from(setpoints.at(k));
-            if let Some(sample) = pending.take() {
-                acc.add(&sample);
+            if let Some(sample) = &pending {
+                acc.add(sample);
             }
 
             let eta = attitude.eta_rad;
@@ -389,7 +389,9 @@ impl World {
 
             // Plant over [t_k, t_k + h].
             for taus in tau_stages.windows(3).step_by(2) {
-                self.plant.step_rk4_timed(hp, &[taus[0], taus[1], taus[2]]);
+                if let Ok(taus) = <&[Vector3<f64>; 3]>::try_from(taus) {
+                    self.plant.step_rk4_timed(hp, taus);
+                }
             }
             if let Some(bank) = self.rotors.as_mut() {
                 bank.advance(h);
