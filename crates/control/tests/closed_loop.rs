@@ -247,17 +247,22 @@ fn quaternion_and_euler_measurements_give_the_same_command() {
     assert!((ca.u - cb.u).norm() < 1e-9 * ca.u.norm());
 }
 
-#[test]
-fn mixer_saturation_is_reported_and_observer_sees_applied_input() {
+/// The observer-based controller with the eq. 9 mixer and rotor speed limits.
+fn with_mixer(speed_min_rad_s: f64, speed_max_rad_s: f64) -> ControllerSettings<f64> {
     let mut s = settings(true);
     s.mixer = Some((
         RotorGeometry::hexarotor_eq9(),
         MixerLimits {
-            speed_min_rad_s: 2000.0,
-            speed_max_rad_s: 3200.0,
+            speed_min_rad_s,
+            speed_max_rad_s,
         },
     ));
-    let mut c = AttitudeController::new(s).unwrap();
+    s
+}
+
+#[test]
+fn mixer_saturation_is_reported_and_observer_sees_applied_input() {
+    let mut c = AttitudeController::new(with_mixer(2000.0, 3200.0)).unwrap();
     // A large roll error demands more than the rotors can give.
     let m = Measurement {
         attitude: Attitude::Euler {
@@ -297,15 +302,7 @@ fn rotor_speeds_come_from_the_mixer_only() {
     assert_eq!(cmd.u_t, u_t);
     // With the mixer the six ω² lie within the limits and deliver the
     // collective the command reports (eq. 8).
-    let mut s = settings(true);
-    s.mixer = Some((
-        RotorGeometry::hexarotor_eq9(),
-        MixerLimits {
-            speed_min_rad_s: 1000.0,
-            speed_max_rad_s: 6000.0,
-        },
-    ));
-    let mut mixed = AttitudeController::new(s).unwrap();
+    let mut mixed = AttitudeController::new(with_mixer(1000.0, 6000.0)).unwrap();
     let cmd = mixed.step(&m, &reference, 1e-3);
     let sum: f64 = cmd.omega_sq.iter().sum();
     assert!(
