@@ -124,18 +124,26 @@ impl MetricsAccumulator {
 
     /// Adds one controller sample.
     pub fn add(&mut self, s: &MetricSample) {
+        // Running maxima as comparisons: like f64::max, a NaN sample leaves
+        // the maximum unchanged (and the maxima start at 0, never NaN).
+        let raise = |max: &mut f64, x: f64| {
+            if x > *max {
+                *max = x;
+            }
+        };
         self.n += 1;
+        let settled = s.t_s >= self.settle_time_s;
         for i in 0..3 {
             let e = s.err_deg[i].abs();
-            self.max_abs_err[i] = self.max_abs_err[i].max(e);
+            raise(&mut self.max_abs_err[i], e);
             self.sum_sq_err[i] += e * e;
-            if s.t_s >= self.settle_time_s {
-                self.ultimate[i] = self.ultimate[i].max(e);
+            if settled {
+                raise(&mut self.ultimate[i], e);
             }
             let d = s.delta_hat[i] - s.delta[i];
             self.sum_sq_est[i] += d * d;
             self.sum_sq_delta[i] += s.delta[i] * s.delta[i];
-            self.max_abs_u[i] = self.max_abs_u[i].max(s.u[i].abs());
+            raise(&mut self.max_abs_u[i], s.u[i].abs());
         }
         self.saturated += u64::from(s.saturated);
         self.rotor_limited += u64::from(s.rotor_limited);

@@ -171,7 +171,7 @@ pub fn euler_accelerations_at(
 }
 
 /// The rigid body: principal inertia and state, integrated by fixed-step RK4.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Plant {
     /// Principal moments (J_xx, J_yy, J_zz), kg·m² (eq. 4).
     inertia_kg_m2: Vector3<f64>,
@@ -180,8 +180,49 @@ pub struct Plant {
     /// Gyroscopic coefficients of eq. 4 for diagonal J:
     /// ((J_yy − J_zz)/J_xx, (J_zz − J_xx)/J_yy, (J_xx − J_yy)/J_zz).
     gyro: Vector3<f64>,
+    /// The step-size constants of [`Plant::step_rk4_timed`], for the last step size.
+    rk4: Rk4Constants,
     /// Current attitude and angular velocity.
     pub state: AttitudeState,
+}
+
+impl PartialEq for Plant {
+    /// Same inertia and state (the cached step constants do not count).
+    fn eq(&self, other: &Self) -> bool {
+        self.inertia_kg_m2 == other.inertia_kg_m2 && self.state == other.state
+    }
+}
+
+/// The constants of one RK4 step of size h that do not depend on the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rk4Constants {
+    /// h, s (NaN before the first step).
+    h: f64,
+    half: f64,
+    quarter: f64,
+    sixth: f64,
+    twelfth: f64,
+    /// (h/2)·g, h·g and (h/6)·g for the gyroscopic coefficients g.
+    g_half: Vector3<f64>,
+    g_h: Vector3<f64>,
+    g_sixth: Vector3<f64>,
+}
+
+impl Rk4Constants {
+    fn new(h: f64, g: &Vector3<f64>) -> Self {
+        let half = 0.5 * h;
+        let sixth = h / 6.0;
+        Self {
+            h,
+            half,
+            quarter: 0.5 * half,
+            sixth,
+            twelfth: 0.5 * sixth,
+            g_half: g.map(|x| half * x),
+            g_h: g.map(|x| h * x),
+            g_sixth: g.map(|x| sixth * x),
+        }
+    }
 }
 
 /// The 7-dimensional (q, Ω) state or its time derivative, as plain numbers
@@ -218,6 +259,8 @@ impl Plant {
                 (inertia_kg_m2[2] - inertia_kg_m2[0]) / inertia_kg_m2[1],
                 (inertia_kg_m2[0] - inertia_kg_m2[1]) / inertia_kg_m2[2],
             ),
+            // Replaced at the first step (no step size is NaN).
+            rk4: Rk4Constants::new(f64::NAN, &Vector3::zeros()),
             state,
         }
     }
@@ -323,20 +366,21 @@ impl Plant {
     /// from [`Plant::step_rk4`] (tested).
     #[inline]
     pub fn step_rk4_timed(&mut self, dt_s: f64, tau_b_nm: &[Vector3<f64>; 3]) {
-        let h = dt_s;
-        let half = 0.5 * h;
+        if dt_s.to_bits() != self.rk4.h.to_bits() {
+            self.rk4 = Rk4Constants::new(dt_s, &self.gyro);
+        }
+        let c = self.rk4;
+        let (h, half, sixth) = (c.h, c.half, c.sixth);
         let w0 = self.state.omega_b_rad_s;
         let w0 = [w0[0], w0[1], w0[2]];
         let inv_j = &self.inv_inertia;
-        let g = &self.gyro;
-        let sixth = h / 6.0;
         // τ/J at the three stage times.
         let at = tau_b_nm.map(|t| [t[0] * inv_j[0], t[1] * inv_j[1], t[2] * inv_j[2]]);
         // Eq. 4 per stage: Ω̇ = τ/J + g∘P(Ω) with P(Ω) = (Ω_y·Ω_z, Ω_z·Ω_x, Ω_x·Ω_y).
         // Each RK4 stage Ω₀ + c·Ω̇ is formed as (Ω₀ + c·τ/J) + (c·g)∘P(Ω),
         // where only the product P(Ω) waits for the previous stage.
         let products = |w: &[f64; 3]| [w[1] * w[2], w[2] * w[0], w[0] * w[1]];
-        let (g_half, g_h) = (g.map(|x| half * x), g.map(|x| h * x));
+        let (g_half, g_h) = (&c.g_half, &c.g_h);
         let stage = |c: f64, cg: &Vector3<f64>, a: &[f64; 3], pw: &[f64; 3]| {
             let mut out = [0.0; 3];
             for i in 0..3 {
@@ -345,22 +389,22 @@ impl Plant {
             out
         };
         let pr1 = products(&w0);
-        let wa = stage(half, &g_half, &at[0], &pr1);
+        let wa = stage(half, g_half, &at[0], &pr1);
         let pr2 = products(&wa);
-        let wb = stage(half, &g_half, &at[1], &pr2);
+        let wb = stage(half, g_half, &at[1], &pr2);
         let pr3 = products(&wb);
-        let wc = stage(h, &g_h, &at[1], &pr3);
+        let wc = stage(h, g_h, &at[1], &pr3);
         let pr4 = products(&wc);
         // Ω₁ = Ω₀ + (h/6)·Σ weights·(τ/J + g∘P) = (Ω₀ + (h/6)·Σ τ/J) + (h/6)·g∘Σ P.
         let mut w1 = [0.0; 3];
         for i in 0..3 {
             let torque_part = w0[i] + sixth * (at[0][i] + 4.0 * at[1][i] + at[2][i]);
-            let gyro_part = (sixth * g[i]) * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
+            let gyro_part = c.g_sixth[i] * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
             w1[i] = torque_part + gyro_part;
         }
         // Kinematics with the stage rates Ω themselves (p = Ω/2, the ½ folded
         // into the coefficients): t′ = 2·t.
-        let quarter = 0.5 * half;
+        let quarter = c.quarter;
         let s_a = [1.0, quarter * w0[0], quarter * w0[1], quarter * w0[2]];
         let t2 = mul_pure(&s_a, &wa);
         let s_b = [
@@ -372,7 +416,7 @@ impl Plant {
         let t3 = mul_pure(&s_b, &wb);
         let s_c = [1.0 + half * t3[0], half * t3[1], half * t3[2], half * t3[3]];
         let t4 = mul_pure(&s_c, &wc);
-        let twelfth = 0.5 * sixth;
+        let twelfth = c.twelfth;
         let mut m = [1.0, 0.0, 0.0, 0.0];
         for i in 0..4 {
             let w0i = if i == 0 { 0.0 } else { w0[i - 1] };

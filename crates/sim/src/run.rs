@@ -414,6 +414,7 @@ impl World {
         })
     }
 
+    #[inline]
     fn check_divergence(
         &self,
         t_s: f64,
@@ -433,6 +434,13 @@ impl World {
         {
             return Ok(());
         }
+        self.divergence(t_s, eta, max_pitch_rad)
+    }
+
+    /// Why the state failed the fast test of [`World::check_divergence`], if it diverged.
+    #[cold]
+    fn divergence(&self, t_s: f64, eta: &Vector3<f64>, max_pitch_rad: f64) -> Result<(), SimError> {
+        let s = &self.plant.state;
         let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
             && s.omega_b_rad_s.iter().all(|x| x.is_finite());
         if !finite {
