@@ -369,8 +369,8 @@ impl Plant {
         if dt_s.to_bits() != self.rk4.h.to_bits() {
             self.rk4 = Rk4Constants::new(dt_s, &self.gyro);
         }
-        let c = self.rk4;
-        let (h, half, sixth) = (c.h, c.half, c.sixth);
+        let k = self.rk4;
+        let (h, half, sixth) = (k.h, k.half, k.sixth);
         let w0 = self.state.omega_b_rad_s;
         let w0 = [w0[0], w0[1], w0[2]];
         let inv_j = &self.inv_inertia;
@@ -380,7 +380,7 @@ impl Plant {
         // Each RK4 stage Ω₀ + c·Ω̇ is formed as (Ω₀ + c·τ/J) + (c·g)∘P(Ω),
         // where only the product P(Ω) waits for the previous stage.
         let products = |w: &[f64; 3]| [w[1] * w[2], w[2] * w[0], w[0] * w[1]];
-        let (g_half, g_h) = (&c.g_half, &c.g_h);
+        let (g_half, g_h) = (&k.g_half, &k.g_h);
         let stage = |c: f64, cg: &Vector3<f64>, a: &[f64; 3], pw: &[f64; 3]| {
             let mut out = [0.0; 3];
             for i in 0..3 {
@@ -399,12 +399,12 @@ impl Plant {
         let mut w1 = [0.0; 3];
         for i in 0..3 {
             let torque_part = w0[i] + sixth * (at[0][i] + 4.0 * at[1][i] + at[2][i]);
-            let gyro_part = c.g_sixth[i] * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
+            let gyro_part = k.g_sixth[i] * ((pr1[i] + 2.0 * (pr2[i] + pr3[i])) + pr4[i]);
             w1[i] = torque_part + gyro_part;
         }
         // Kinematics with the stage rates Ω themselves (p = Ω/2, the ½ folded
         // into the coefficients): t′ = 2·t.
-        let quarter = c.quarter;
+        let quarter = k.quarter;
         let s_a = [1.0, quarter * w0[0], quarter * w0[1], quarter * w0[2]];
         let t2 = mul_pure(&s_a, &wa);
         let s_b = [
@@ -416,7 +416,7 @@ impl Plant {
         let t3 = mul_pure(&s_b, &wb);
         let s_c = [1.0 + half * t3[0], half * t3[1], half * t3[2], half * t3[3]];
         let t4 = mul_pure(&s_c, &wc);
-        let twelfth = c.twelfth;
+        let twelfth = k.twelfth;
         let mut m = [1.0, 0.0, 0.0, 0.0];
         for i in 0..4 {
             let w0i = if i == 0 { 0.0 } else { w0[i - 1] };
