@@ -11,6 +11,7 @@
 //! |---|---|
 //! | [`vehicle`] | Table 1 parameters, V of eq. 11, rotor torques of eq. 9 |
 //! | [`plant`] | quaternion attitude (eq. 2), Euler's equation (eq. 4), RK4, Euler angles (eq. 1) |
+//! | [`euler_tracking`] | eq. 1 read backwards sample after sample, mostly without atan2 |
 //! | [`rotors`] | rotor speed limits and first-order motor lag |
 //! | [`disturbance`] | w(t): eq. 48 sines, constants, steps, gusts, series |
 //! | [`sensors`] | gyro noise and bias, attitude noise, delay |
@@ -45,6 +46,7 @@
 pub mod controllers;
 pub mod disturbance;
 pub mod error;
+pub mod euler_tracking;
 pub mod metrics;
 pub mod plant;
 pub mod rotors;

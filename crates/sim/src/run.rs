@@ -3,7 +3,8 @@
 //!
 //! Per controller step k (period h = 1/rate, t_k = k·h):
 //!
-//! 1. the sensors read the true η (eq. 1, from the quaternion) and Ω;
+//! 1. the sensors read the true η (eq. 1, from the quaternion, by an
+//!    [`EulerTracker`]) and Ω;
 //! 2. the controller steps (prefilter eq. 47, LQR eq. 22, observer eqs. 31–33,
 //!    mixer eqs. 8–10) and returns u, the applied input and Δ̂;
 //! 3. the actuators take the command: `ideal` applies τ = J·V·(u + w_in) with
@@ -23,6 +24,7 @@
 use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
+use crate::euler_tracking::EulerTracker;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
 use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
@@ -311,8 +313,10 @@ impl World {
         let mut tau_stages = vec![Vector3::zeros(); stages];
         let perfect_sensors = self.sensors.is_perfect();
         let mut setpoints = self.scenario.reference.setpoint_schedule(h);
-        // η with its sines and cosines, read off the quaternion (eq. 1).
-        let mut attitude = self.plant.state.euler_angles();
+        // η with its sines and cosines, read off the quaternion (eq. 1)
+        // sample after sample.
+        let mut tracker = EulerTracker::new(&self.plant.state.q_ib);
+        let mut attitude = *tracker.angles();
 
         // The metrics of step k are added during step k + 1 (see below).
         let mut pending: Option<MetricSample> = None;
@@ -320,7 +324,7 @@ impl World {
         for k in 0..steps {
             let t_k = k as f64 * h;
             // Work that does not need η(k) comes first, so that it runs while
-            // the attitude extraction (atan2, asin) of the last step completes.
+            // the attitude extraction of the last step completes.
             self.disturbance.fill_stages(&mut sampler, k, &mut w_stages);
             let p = Vector3::from(setpoints.at(k));
             if let Some(sample) = &pending {
@@ -396,7 +400,7 @@ impl World {
             if let Some(bank) = self.rotors.as_mut() {
                 bank.advance(h);
             }
-            attitude = self.plant.state.euler_angles();
+            attitude = *tracker.update(&self.plant.state.q_ib);
             self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
