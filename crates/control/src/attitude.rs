@@ -125,9 +125,11 @@ impl<T: Real> EulerAngles<T> {
         };
         let phi = r32.atan2_libm(r33);
         let eta_rad = Vector3::new(phi, -s.asin_libm(), r21.atan2_libm(r11));
-        let cos_theta = (r32 * r32 + r33 * r33).sqrt();
+        let cos_sq_theta = r32 * r32 + r33 * r33;
+        let cos_theta = cos_sq_theta.sqrt();
         let (sin_phi, cos_phi) = if cos_theta > T::lit(1e-6) {
-            let inv = one / cos_theta;
+            // 1/cos θ as cos θ·(1/cos² θ): the root and the division run side by side.
+            let inv = cos_theta * (one / cos_sq_theta);
             (r32 * inv, r33 * inv)
         } else {
             phi.sin_cos_libm()

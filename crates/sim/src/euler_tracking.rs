@@ -7,27 +7,31 @@
 //! one square root and one division (with c = cos θ = √(R₃₂² + R₃₃²)):
 //!
 //! ```text
-//! sin φ = R₃₂/c,  cos φ = R₃₃/c,  sin θ = −R₃₁,  sin ψ = R₂₁/c,  cos ψ = R₁₁/c.
+//! sin φ = R₃₂/c,  cos φ = R₃₃/c,  sin θ = −R₃₁,  sin ψ = R₂₁/c,  cos ψ = R₁₁/c,
 //! ```
 //!
-//! Between two samples each angle moves by a small δ, and with the previous
-//! angle α₀ and the new sine and cosine (s, c) of α = α₀ + δ,
+//! with 1/c formed as c·(1/c²), so that the square root and the division run
+//! side by side. Between two samples each angle moves by a small δ from its
+//! previous value α₀, whose sine and cosine are kept:
 //!
 //! ```text
-//! sin δ = s·cos α₀ − c·sin α₀,   cos δ = c·cos α₀ + s·sin α₀,
-//! δ = asin(sin δ) = x + x³/6 + 3x⁵/40 + 5x⁷/112 + …   (x = sin δ, cos δ > 0).
+//! φ: tan δ = (R₃₂·cos φ₀ − R₃₃·sin φ₀) / (R₃₃·cos φ₀ + R₃₂·sin φ₀)   (both sides carry c),
+//! ψ: tan δ = (R₂₁·cos ψ₀ − R₁₁·sin ψ₀) / (R₁₁·cos ψ₀ + R₂₁·sin ψ₀),
+//! θ: sin δ = sin θ·cos θ₀ − cos θ·sin θ₀,
+//! δ = atan(t) = t − t³/3 + t⁵/5 − t⁷/7 + …,   δ = asin(x) = x + x³/6 + 3x⁵/40 + 5x⁷/112 + …
 //! ```
 //!
-//! [`EulerTracker::update`] takes that step when every |sin δ| is below
-//! [`EulerTracker::MAX_STEP_SINE`] (2⁻⁷, where the series' first omitted term
-//! is below 10⁻¹⁸ relative) and cos δ > 0, and otherwise, every
+//! (φ and ψ need no square root: the division by c cancels.)
+//! [`EulerTracker::update`] takes that step when every |tan δ| and |sin δ| is
+//! below [`EulerTracker::MAX_STEP`] (2⁻⁷, where the series' first omitted
+//! terms are below 10⁻¹⁸ rad) and every cos δ > 0; otherwise, every
 //! [`EulerTracker::RESYNC_STEPS`] samples, and near the pitch singularity it
 //! evaluates eq. 1 exactly with `atan2`/`asin`. Each tracked step adds a few
 //! units of 10⁻¹⁶ rad of rounding, so between two exact evaluations the
 //! angles stay within 10⁻¹² rad of the exact extraction (2·10⁻¹⁴ rad
 //! measured on a tumbling path, tested), far below any effect on the closed
-//! loop. The sines and cosines handed to the controller are those of R itself
-//! either way, bit for bit.
+//! loop. The sines and cosines handed to the controller are those of
+//! [`EulerAngles::from_quaternion`], bit for bit, either way.
 
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::Real;
@@ -52,6 +56,8 @@ struct RotationEntries {
     r33: f64,
     /// R₃₁ clamped to [−1, 1] (= −sin θ).
     r31: f64,
+    /// R₃₂² + R₃₃² (= cos² θ).
+    cos_sq_theta: f64,
     /// √(R₃₂² + R₃₃²) (= cos θ, before clamping to 1).
     cos_theta: f64,
 }
@@ -65,22 +71,30 @@ impl RotationEntries {
         let r31 = 2.0 * (x * z - w * y);
         let r32 = 2.0 * (y * z + w * x);
         let r33 = 1.0 - 2.0 * (x * x + y * y);
+        let cos_sq_theta = r32 * r32 + r33 * r33;
         Self {
             r11,
             r21,
             r32,
             r33,
             r31: r31.clamp(-1.0, 1.0),
-            cos_theta: (r32 * r32 + r33 * r33).sqrt(),
+            cos_sq_theta,
+            cos_theta: cos_sq_theta.sqrt(),
         }
+    }
+
+    /// 1/cos θ as cos θ·(1/cos² θ), as [`EulerAngles::from_quaternion`] forms it.
+    #[inline(always)]
+    fn inv_cos_theta(&self) -> f64 {
+        self.cos_theta * (1.0 / self.cos_sq_theta)
     }
 }
 
 impl EulerTracker {
     /// Samples between exact evaluations of eq. 1.
     pub const RESYNC_STEPS: u32 = 1024;
-    /// Largest |sin δ| of a tracked step (about 0.45°).
-    pub const MAX_STEP_SINE: f64 = 1.0 / 128.0;
+    /// Largest |tan δ| (φ, ψ) or |sin δ| (θ) of a tracked step (about 0.45°).
+    pub const MAX_STEP: f64 = 1.0 / 128.0;
     /// cos θ below which the angles are always evaluated exactly.
     const MIN_COS_THETA: f64 = 1e-6;
 
@@ -118,47 +132,46 @@ impl EulerTracker {
     /// The tracked step; false (and nothing changed) when a step is too large.
     #[inline(always)]
     fn track(&mut self, r: &RotationEntries) -> bool {
-        let inv = 1.0 / r.cos_theta;
-        let (s_phi, c_phi) = (r.r32 * inv, r.r33 * inv);
-        let (s_psi, c_psi) = (r.r21 * inv, r.r11 * inv);
+        let a = &self.angles;
+        let (s_psi0, c_psi0) = (self.sin_psi, self.cos_psi);
+        // φ and ψ: c·sin δ and c·cos δ straight from R (no square root on the way).
+        let num_phi = r.r32 * a.cos_phi - r.r33 * a.sin_phi;
+        let den_phi = r.r33 * a.cos_phi + r.r32 * a.sin_phi;
+        let num_psi = r.r21 * c_psi0 - r.r11 * s_psi0;
+        let den_psi = r.r11 * c_psi0 + r.r21 * s_psi0;
+        let t_phi = num_phi / den_phi;
+        let t_psi = num_psi / den_psi;
+        // θ: sin δ and cos δ from the new sin θ and cos θ.
         let s_theta = -r.r31;
         let c_theta = if r.cos_theta > 1.0 { 1.0 } else { r.cos_theta };
-        let a = &self.angles;
-        // sin and cos of each angle's change since the last sample.
-        let x = [
-            s_phi * a.cos_phi - c_phi * a.sin_phi,
-            s_theta * a.cos_theta - c_theta * a.sin_theta,
-            s_psi * self.cos_psi - c_psi * self.sin_psi,
-        ];
-        let y = [
-            c_phi * a.cos_phi + s_phi * a.sin_phi,
-            c_theta * a.cos_theta + s_theta * a.sin_theta,
-            c_psi * self.cos_psi + s_psi * self.sin_psi,
-        ];
+        let x_theta = s_theta * a.cos_theta - c_theta * a.sin_theta;
+        let y_theta = c_theta * a.cos_theta + s_theta * a.sin_theta;
         // One branch for all six tests (false for NaN).
-        let small = (x[0].abs() < Self::MAX_STEP_SINE)
-            & (x[1].abs() < Self::MAX_STEP_SINE)
-            & (x[2].abs() < Self::MAX_STEP_SINE)
-            & (y[0] > 0.0)
-            & (y[1] > 0.0)
-            & (y[2] > 0.0);
+        let small = (t_phi.abs() < Self::MAX_STEP)
+            & (x_theta.abs() < Self::MAX_STEP)
+            & (t_psi.abs() < Self::MAX_STEP)
+            & (den_phi > 0.0)
+            & (y_theta > 0.0)
+            & (den_psi > 0.0);
         if !small {
             return false;
         }
         let eta = &a.eta_rad;
+        let eta_rad = Vector3::new(
+            wrap_pi(eta[0] + small_atan(t_phi)),
+            eta[1] + small_asin(x_theta),
+            wrap_pi(eta[2] + small_atan(t_psi)),
+        );
+        let inv = r.inv_cos_theta();
         self.angles = EulerAngles {
-            eta_rad: Vector3::new(
-                wrap_pi(eta[0] + small_asin(x[0])),
-                eta[1] + small_asin(x[1]),
-                wrap_pi(eta[2] + small_asin(x[2])),
-            ),
-            sin_phi: s_phi,
-            cos_phi: c_phi,
+            eta_rad,
+            sin_phi: r.r32 * inv,
+            cos_phi: r.r33 * inv,
             sin_theta: s_theta,
             cos_theta: c_theta,
         };
-        self.sin_psi = s_psi;
-        self.cos_psi = c_psi;
+        self.sin_psi = r.r21 * inv;
+        self.cos_psi = r.r11 * inv;
         true
     }
 
@@ -168,7 +181,7 @@ impl EulerTracker {
     fn exact(q_ib: &UnitQuaternion<f64>, r: &RotationEntries) -> Self {
         let angles = EulerAngles::from_quaternion(q_ib);
         let (sin_psi, cos_psi) = if r.cos_theta > Self::MIN_COS_THETA {
-            let inv = 1.0 / r.cos_theta;
+            let inv = r.inv_cos_theta();
             (r.r21 * inv, r.r11 * inv)
         } else {
             angles.eta_rad[2].sin_cos_libm()
@@ -182,11 +195,22 @@ impl EulerTracker {
     }
 }
 
-/// asin(x) for |x| < 2⁻⁷ by its series to x⁷.
+/// atan(t) for |t| < 2⁻⁷ by its series to t⁷, evaluated as
+/// t + t³·((−1/3 + t²/5) − t⁴/7).
+#[inline(always)]
+fn small_atan(t: f64) -> f64 {
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    t + (t * t2) * ((-1.0 / 3.0 + t2 * (1.0 / 5.0)) - t4 * (1.0 / 7.0))
+}
+
+/// asin(x) for |x| < 2⁻⁷ by its series to x⁷, evaluated as
+/// x + x³·((1/6 + 3x²/40) + 5x⁴/112) so that x⁴ is formed alongside.
 #[inline(always)]
 fn small_asin(x: f64) -> f64 {
     let x2 = x * x;
-    x + x * x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0)))
+    let x4 = x2 * x2;
+    x + (x * x2) * ((1.0 / 6.0 + x2 * (3.0 / 40.0)) + x4 * (5.0 / 112.0))
 }
 
 /// α wrapped to (−π, π] after a step of less than π.
@@ -290,11 +314,13 @@ mod tests {
     }
 
     #[test]
-    fn small_asin_matches_libm_to_rounding() {
+    fn small_series_match_libm_to_rounding() {
         for i in 0..=1000 {
-            let x = (i as f64 / 1000.0 - 0.5) * 2.0 * EulerTracker::MAX_STEP_SINE;
-            let exact = x.asin_libm();
-            assert!((small_asin(x) - exact).abs() <= 2.0 * f64::EPSILON * exact.abs());
+            let x = (i as f64 / 1000.0 - 0.5) * 2.0 * EulerTracker::MAX_STEP;
+            let asin = x.asin_libm();
+            assert!((small_asin(x) - asin).abs() <= 2.0 * f64::EPSILON * asin.abs());
+            let atan = x.atan2_libm(1.0);
+            assert!((small_atan(x) - atan).abs() <= 2.0 * f64::EPSILON * atan.abs());
         }
     }
 }

@@ -242,7 +242,7 @@ impl World {
     /// Body torques at the stage times t_k + m·`grid_s` of one controller
     /// step, N·m: `tau[m]` with w(t) from `w[m]` and the held input
     /// `u_applied` (ideal actuation) or the rotor bank's ω²(t).
-    #[inline]
+    #[inline(always)]
     fn fill_torques_b_nm(
         &self,
         grid_s: f64,
