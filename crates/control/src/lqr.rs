@@ -29,11 +29,13 @@ impl<T: Real> LqrGain<T> {
     }
 
     /// Eq. 22: u_LQR = −K·x, in rad²/s².
+    ///
+    /// Summed as (K₃·x3 + K₁·x1) + K₂·x2 with K = [K₁ K₂ K₃]: the integral x3
+    /// is known when the step starts and the rate error x2 is ready last.
     #[inline]
     pub fn control(&self, x: &ErrorState<T>) -> Vector3<T> {
-        let kx = self.k.fixed_columns::<3>(0) * x.x1
-            + self.k.fixed_columns::<3>(3) * x.x2
-            + self.k.fixed_columns::<3>(6) * x.x3;
+        let kx = (self.k.fixed_columns::<3>(6) * x.x3 + self.k.fixed_columns::<3>(0) * x.x1)
+            + self.k.fixed_columns::<3>(3) * x.x2;
         -kx
     }
 }
