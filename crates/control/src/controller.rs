@@ -376,6 +376,7 @@ impl<T: Real> AttitudeController<T> {
     /// Returns the command, kept in the controller until the next step (no
     /// copy of its forty-odd numbers per call; see also
     /// [`AttitudeController::last_command`]).
+    #[inline(always)]
     pub fn step(
         &mut self,
         measurement: &Measurement<T>,
