@@ -375,7 +375,8 @@ impl<T: Real> AttitudeController<T> {
     ///
     /// Returns the command, kept in the controller until the next step (no
     /// copy of its forty-odd numbers per call; see also
-    /// [`AttitudeController::last_command`]).
+    /// [`AttitudeController::last_command`]). Always inlined: a fixed-rate
+    /// loop calls it from one place.
     #[inline(always)]
     pub fn step(
         &mut self,
