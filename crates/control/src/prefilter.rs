@@ -56,8 +56,10 @@ struct Coefficients<T: Real> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Prefilter<T: Real> {
     tau_s: Vector3<T>,
-    /// a = −1/τ per axis.
-    a: Vector3<T>,
+    /// a² per axis (a = −1/τ).
+    a_sq: Vector3<T>,
+    /// 2a per axis.
+    two_a: Vector3<T>,
     r_rad: Vector3<T>,
     r_dot_rad_s: Vector3<T>,
     cached_h_s: T,
@@ -72,7 +74,11 @@ impl<T: Real> Prefilter<T> {
         let zero = Vector3::zeros();
         Ok(Self {
             tau_s,
-            a: tau_s.map(|t| -T::one() / t),
+            a_sq: tau_s.map(|t| {
+                let a = -T::one() / t;
+                a * a
+            }),
+            two_a: tau_s.map(|t| T::lit(2.0) * (-T::one() / t)),
             r_rad: zero,
             r_dot_rad_s: zero,
             cached_h_s: -T::one(),
@@ -96,13 +102,14 @@ impl<T: Real> Prefilter<T> {
         self.r_dot_rad_s = r_dot_rad_s;
     }
 
-    /// The output (r, ṙ, r̈) at the current sample for input `p_rad`.
+    /// The output (r, ṙ, r̈) at the current sample for input `p_rad`:
+    /// r̈ = a²·(p − r) + 2a·ṙ.
+    #[inline]
     pub fn output(&self, p_rad: &Vector3<T>) -> FilteredReference<T> {
-        let two = T::lit(2.0);
         let mut r_ddot = Vector3::zeros();
         for i in 0..3 {
-            let a = self.a[i];
-            r_ddot[i] = a * a * (p_rad[i] - self.r_rad[i]) + two * a * self.r_dot_rad_s[i];
+            r_ddot[i] =
+                self.a_sq[i] * (p_rad[i] - self.r_rad[i]) + self.two_a[i] * self.r_dot_rad_s[i];
         }
         FilteredReference {
             r_rad: self.r_rad,
@@ -114,6 +121,7 @@ impl<T: Real> Prefilter<T> {
     /// Returns the output at the current sample, then advances the state
     /// exactly over `h_s` with `p_rad` held. A non-positive or non-finite
     /// `h_s` leaves the state unchanged.
+    #[inline(always)]
     pub fn step(&mut self, p_rad: &Vector3<T>, h_s: T) -> FilteredReference<T> {
         let out = self.output(p_rad);
         if !(h_s > T::zero() && h_s.is_finite()) {
