@@ -40,6 +40,26 @@ impl Dot2 {
     }
 }
 
+/// Whether the squares of the entries of `m` can be summed in plain double precision: no
+/// entry beyond 2^500, and none below 2^-500 but zero.
+pub(crate) fn squares_in_range(m: &DMatrix<f64>) -> bool {
+    const BIG: f64 = 3.273_390_607_896_142e150; // 2^500
+    const SMALL: f64 = 3.054_936_363_499_605e-151; // 2^-500
+    m.iter().all(|x| {
+        let a = x.abs();
+        a <= BIG && (a >= SMALL || a == 0.0)
+    })
+}
+
+/// ‖M‖_F without overflow or underflow of the squares: max|m|·‖M/max|m|‖_F.
+pub(crate) fn safe_norm(m: &DMatrix<f64>) -> f64 {
+    let big = m.amax();
+    if !(big.is_finite() && big > 0.0) {
+        return big;
+    }
+    big * m.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt()
+}
+
 /// W = S·F with compensated dot products.
 fn product(s: &DMatrix<f64>, f: &DMatrix<f64>) -> DMatrix<f64> {
     let (n, k, m) = (s.nrows(), s.ncols(), f.ncols());
@@ -75,6 +95,8 @@ pub(crate) fn riccati_residual(
     let m = f.ncols();
     let w = product(s, f);
     let mut res = DMatrix::zeros(n, n);
+    let mut lin_m = DMatrix::zeros(n, n);
+    let mut quad_m = DMatrix::zeros(n, n);
     let (mut lin2, mut quad2) = (0.0, 0.0);
     for j in 0..n {
         for i in 0..=j {
@@ -98,10 +120,22 @@ pub(crate) fn riccati_residual(
             let weight = if i == j { 1.0 } else { 2.0 };
             lin2 += weight * lin.value().powi(2);
             quad2 += weight * quad.value().powi(2);
+            (lin_m[(i, j)], lin_m[(j, i)]) = (lin.value(), lin.value());
+            (quad_m[(i, j)], quad_m[(j, i)]) = (quad.value(), quad.value());
         }
     }
-    let scale = q.norm().max(lin2.sqrt()).max(quad2.sqrt());
-    let rn = res.norm();
+    let (scale, rn) = if [&res, &lin_m, &quad_m, q]
+        .iter()
+        .all(|m| squares_in_range(m))
+    {
+        (q.norm().max(lin2.sqrt()).max(quad2.sqrt()), res.norm())
+    } else {
+        // Entries whose squares would overflow or underflow: norms by scaled sums.
+        (
+            safe_norm(q).max(safe_norm(&lin_m)).max(safe_norm(&quad_m)),
+            safe_norm(&res),
+        )
+    };
     let relative = if scale > 0.0 {
         rn / scale
     } else if rn == 0.0 {

@@ -86,11 +86,11 @@ impl FrequencyResponse {
         for h in self.entry(output, input) {
             let mut p = h.arg().to_degrees();
             if let Some(&prev) = out.last() {
-                while p - prev > 180.0 {
-                    p -= 360.0;
-                }
-                while p - prev < -180.0 {
-                    p += 360.0;
+                // The whole turns between p and the previous value, removed at once (a loop
+                // subtracting 360° would run for ever from an infinite `prev`).
+                let turns = ((p - prev) / 360.0).round();
+                if turns.is_finite() && turns != 0.0 {
+                    p -= 360.0 * turns;
                 }
             }
             out.push(p);
@@ -104,7 +104,7 @@ fn check_grid(omega: &[f64]) -> Result<(), DesignError> {
         if !(w.is_finite() && w >= 0.0) {
             return Err(DesignError::InvalidParameter {
                 name: format!("omega[{i}]"),
-                value: w.to_string(),
+                value: crate::error::fmt_num(w),
                 reason: "frequencies must be finite and non-negative (rad/s)",
             });
         }

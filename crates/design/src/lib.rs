@@ -12,6 +12,7 @@
 //! | [`system`] | state-space realisations of G(s) and of the disturbance loop | eqs. 25, 29 |
 //! | [`lyapunov`] | AᵀX + XA = C (Bartels–Stewart) | — |
 //! | [`balance`] | symplectic and Parlett–Reinsch balancing | — |
+//! | [`linalg`] | eigenvalues and the decompositions behind them, bounded (never an endless QR loop, never a panic on NaN) | — |
 //! | [`paper`] | Table 1 and Table 2 | Tables 1, 2 |
 //!
 //! Errors ([`DesignError`]) are for bad input and impossible problems; every answer carries
@@ -51,12 +52,15 @@ pub mod balance;
 mod compensated;
 pub mod error;
 pub mod frequency;
-mod linalg;
+pub mod linalg;
 pub mod lyapunov;
+mod newton;
+mod range;
 pub mod riccati;
 pub mod robustness;
 mod schur;
 mod sign;
+mod structure;
 pub mod system;
 mod validate;
 

@@ -63,7 +63,7 @@ fn check_v(v_nominal: &Vector3<f64>) -> Result<(), DesignError> {
         if !(v.is_finite() && v > 0.0) {
             return Err(DesignError::InvalidParameter {
                 name: format!("v_nominal[{i}]"),
-                value: v.to_string(),
+                value: crate::error::fmt_num(v),
                 reason: "the nominal input gains V^N must be positive and finite (Assumption 1)",
             });
         }

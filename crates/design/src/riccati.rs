@@ -7,13 +7,18 @@
 //! The method is chosen for badly scaled and ill-conditioned problems such as the paper's
 //! (Table 1 in SI units with Table 2: B ≈ 10⁻⁶…10⁻⁹, R = 1000, S from 3 to 5·10¹⁶):
 //!
-//! 1. **Checks**: shapes, finiteness, symmetry, R ≻ 0, Q ⪰ 0 (on unit-diagonal scalings).
+//! 1. **Checks**: shapes, finiteness, symmetry, R ≻ 0, Q ⪰ 0 (on unit-diagonal scalings),
+//!    at most [`CareSettings::max_states`] states and inputs.
 //! 2. **Scaling** ([`crate::balance`]): inputs by powers of two so that R has a unit diagonal;
-//!    states by the symplectic balancing of the Hamiltonian H = [[A, −G], [−Q, −Aᵀ]], which
-//!    minimises ‖H̃‖_F over diagonal D (x = D·x̃).
-//! 3. **Structure** (PBH tests on the balanced data): every eigenvalue λ of A with Re λ ≥ 0
+//!    for data beyond 2^±250, an exact time and uniform state scaling into the range of
+//!    double precision (module `range`); states by the symplectic balancing of the
+//!    Hamiltonian H = [[A, −G], [−Q, −Aᵀ]], which minimises ‖H̃‖_F over diagonal D
+//!    (x = D·x̃).
+//! 3. **Structure** (PBH tests, module `structure`): every eigenvalue λ of A with Re λ ≥ 0
 //!    must be controllable, rank [A − λI, B] = n (stabilisability), and observable through Q,
-//!    rank [A − λI; Q^½] = n (detectability).
+//!    rank [A − λI; Q^½] = n (detectability). When both hold a stabilising solution exists,
+//!    so a later failure is reported as the problem's conditioning or range
+//!    ([`DesignError::IllConditioned`], [`DesignError::OutOfRange`]), never as its absence.
 //! 4. **Initial solution** from the matrix sign function of H̃ (module `sign`; the best of
 //!    three extractions of S from it, see [`CareDiagnostics::initial_solution`]).
 //! 5. **Newton–Kleinman refinement** with exact line search (P. Benner, R. Byers, "An exact
@@ -28,14 +33,16 @@
 //! (Normalising by ‖Q‖ alone would be meaningless here: for the paper's problem even the
 //! exact S rounded to double precision leaves 2·10⁻⁸ relative to ‖Q‖.)
 
-use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
+use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::balance;
 use crate::compensated;
-use crate::error::DesignError;
+use crate::error::{fmt_num, DesignError};
 use crate::linalg;
-use crate::lyapunov;
+use crate::newton::refine;
+use crate::range;
 use crate::sign::{self, SignFailure};
+use crate::structure;
 use crate::validate;
 
 /// Settings of [`solve_care`]. All tolerances are relative.
@@ -71,7 +78,16 @@ pub struct CareSettings {
     /// Definiteness tolerance on the unit-diagonal scalings of Q (λ_min ≥ −tol) and
     /// R (λ_min > tol). Default 1e-12.
     pub definiteness_tolerance: f64,
+    /// Most states n (rows of A) and inputs m (columns of B) accepted. Default
+    /// [`MAX_STATES`]. The solve costs O(n³) per sign-function and Newton step, and the
+    /// stabilisability and detectability checks one (n + m)-column SVD per eigenvalue of A
+    /// with Re λ ≥ 0, i.e. up to O(n⁴): raise it knowingly.
+    pub max_states: usize,
 }
+
+/// Default [`CareSettings::max_states`]: 100 states (and 100 inputs). A 100-state problem whose
+/// eigenvalues all need the structural checks takes a few seconds; the time grows as n⁴.
+pub const MAX_STATES: usize = 100;
 
 impl Default for CareSettings {
     fn default() -> Self {
@@ -87,6 +103,7 @@ impl Default for CareSettings {
             imaginary_axis_tolerance: 1e-10,
             symmetry_tolerance: 1e-10,
             definiteness_tolerance: 1e-12,
+            max_states: MAX_STATES,
         }
     }
 }
@@ -95,7 +112,7 @@ fn check_tol(field: &'static str, v: f64, max: f64) -> Result<(), DesignError> {
     if !(v.is_finite() && v >= 0.0 && v < max) {
         return Err(DesignError::InvalidSettings {
             field,
-            value: v.to_string(),
+            value: crate::error::fmt_num(v),
             reason: "must be finite, non-negative and below its upper bound",
         });
     }
@@ -104,8 +121,15 @@ fn check_tol(field: &'static str, v: f64, max: f64) -> Result<(), DesignError> {
 
 impl CareSettings {
     /// Checks every field: tolerances finite, in [0, 1) (the accept bound in (0, 1)),
-    /// `max_sign_iterations` ≥ 1.
+    /// `max_sign_iterations` and `max_states` ≥ 1.
     pub fn validate(&self) -> Result<(), DesignError> {
+        if self.max_states == 0 {
+            return Err(DesignError::InvalidSettings {
+                field: "max_states",
+                value: "0".into(),
+                reason: "at least one state is needed",
+            });
+        }
         if self.max_sign_iterations == 0 {
             return Err(DesignError::InvalidSettings {
                 field: "max_sign_iterations",
@@ -214,9 +238,29 @@ fn check_problem(
 ) -> Result<Problem, DesignError> {
     validate::square("A", a)?;
     let n = a.nrows();
+    let why = "the solver's time grows as n³, its structural checks' up to n⁴; raise \
+               CareSettings::max_states to allow more";
+    if n > settings.max_states {
+        return Err(DesignError::TooLarge {
+            name: "A",
+            size: n,
+            what: "rows (states)",
+            max: settings.max_states,
+            reason: why,
+        });
+    }
     validate::non_empty("B", b)?;
     let m = b.ncols();
     validate::shape("B", b, n, m, "one row per state of A")?;
+    if m > settings.max_states {
+        return Err(DesignError::TooLarge {
+            name: "B",
+            size: m,
+            what: "columns (inputs)",
+            max: settings.max_states,
+            reason: why,
+        });
+    }
     validate::non_empty("Q", q)?;
     validate::square("Q", q)?;
     validate::shape("Q", q, n, n, "one row and column per state of A")?;
@@ -256,7 +300,14 @@ fn residual_floor(
         let sa = s.abs();
         let lin = a.abs().transpose() * &sa;
         let quad = sa * f.abs() * w.abs().transpose();
-        f64::EPSILON * (2.0 * lin.norm() + 2.0 * quad.norm() + q.norm()) / scale
+        let norm = |m: &DMatrix<f64>| {
+            if compensated::squares_in_range(m) {
+                m.norm()
+            } else {
+                compensated::safe_norm(m)
+            }
+        };
+        f64::EPSILON * (2.0 * norm(&lin) + 2.0 * norm(&quad) + norm(q)) / scale
     } else {
         0.0
     }
@@ -298,216 +349,12 @@ fn gain_factor(b: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<DMatrix<f64>, Desig
 
 /// The error for an R whose Cholesky factorisation failed.
 fn not_positive_definite(r: &DMatrix<f64>) -> DesignError {
-    let (lo, hi) =
-        match SymmetricEigen::try_new(r.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
-            Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
-            None => (f64::NAN, f64::NAN),
-        };
+    let (lo, hi) = validate::eigen_range(r);
     DesignError::NotPositiveDefinite {
         name: "R",
         min_eigenvalue: lo,
         max_eigenvalue: hi,
     }
-}
-
-/// Smallest singular value of a complex matrix (NaN if the SVD fails).
-fn sigma_min_complex(m: DMatrix<Complex<f64>>) -> f64 {
-    match nalgebra::SVD::try_new(m, false, false, f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
-        Some(s) => s.singular_values.min(),
-        None => f64::NAN,
-    }
-}
-
-/// PBH stabilisability and detectability tests on balanced data. Returns the margins.
-fn structural_checks(
-    a: &DMatrix<f64>,
-    f: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    tol: f64,
-) -> Result<(f64, f64), DesignError> {
-    let n = a.nrows();
-    let m = f.ncols();
-    let alpha = if a.norm() > 0.0 { a.norm() } else { 1.0 };
-    let fnorm = f.norm();
-    let f_hat = if fnorm > 0.0 {
-        f * (alpha / fnorm)
-    } else {
-        f.clone()
-    };
-    // Q^½ as C = Λ^½·Uᵀ.
-    let eig = SymmetricEigen::try_new(q.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS)
-        .ok_or_else(|| DesignError::NoConvergence {
-            stage: "the symmetric eigen-decomposition of Q",
-            iterations: 0,
-            detail: "nalgebra's symmetric QR did not converge".into(),
-        })?;
-    let mut c = eig.eigenvectors.transpose();
-    for i in 0..n {
-        let l = eig.eigenvalues[i].max(0.0).sqrt();
-        for j in 0..n {
-            c[(i, j)] *= l;
-        }
-    }
-    let cnorm = c.norm();
-    if cnorm > 0.0 {
-        c *= alpha / cnorm;
-    }
-    let ev = linalg::eigenvalues(a, "the eigenvalues of A (PBH test)")?;
-    let candidates: Vec<Complex<f64>> = ev
-        .into_iter()
-        .filter(|l| l.re >= -tol * alpha && l.im >= 0.0)
-        .collect();
-    let to_c = |x: f64| Complex::new(x, 0.0);
-    let mut stab_margin = f64::INFINITY;
-    for &l in &candidates {
-        let pbh = DMatrix::from_fn(n, n + m, |i, j| {
-            if j < n {
-                to_c(a[(i, j)]) - if i == j { l } else { to_c(0.0) }
-            } else {
-                to_c(f_hat[(i, j - n)])
-            }
-        });
-        let s = sigma_min_complex(pbh) / alpha;
-        stab_margin = stab_margin.min(s);
-        if s.is_nan() || s <= tol {
-            return Err(DesignError::NotStabilisable {
-                eigenvalue: l,
-                margin: s,
-                tolerance: tol,
-            });
-        }
-    }
-    let mut det_margin = f64::INFINITY;
-    for &l in &candidates {
-        let pbh = DMatrix::from_fn(2 * n, n, |i, j| {
-            if i < n {
-                to_c(a[(i, j)]) - if i == j { l } else { to_c(0.0) }
-            } else {
-                to_c(c[(i - n, j)])
-            }
-        });
-        let s = sigma_min_complex(pbh) / alpha;
-        det_margin = det_margin.min(s);
-        if s.is_nan() || s <= tol {
-            return Err(DesignError::NotDetectable {
-                eigenvalue: l,
-                margin: s,
-                tolerance: tol,
-            });
-        }
-    }
-    Ok((stab_margin, det_margin))
-}
-
-/// Exact line search: t ∈ (0, 2] minimising ‖(1 − t)ℛ − t²V‖²_F.
-fn line_search(res: &DMatrix<f64>, v: &DMatrix<f64>) -> f64 {
-    let alpha = res.norm_squared();
-    let beta = res.dot(v);
-    let delta = v.norm_squared();
-    let f = |t: f64| {
-        let u = 1.0 - t;
-        alpha * u * u - 2.0 * beta * u * t * t + delta * t.powi(4)
-    };
-    // f'(t) = 4δt³ + 6βt² + (2α − 4β)t − 2α; Newton from t = 1.
-    let df = |t: f64| {
-        4.0 * delta * t.powi(3) + 6.0 * beta * t * t + (2.0 * alpha - 4.0 * beta) * t - 2.0 * alpha
-    };
-    let d2f = |t: f64| 12.0 * delta * t * t + 12.0 * beta * t + 2.0 * alpha - 4.0 * beta;
-    let mut t = 1.0;
-    for _ in 0..20 {
-        let h = d2f(t);
-        if h.is_nan() || h <= 0.0 {
-            break;
-        }
-        let next = (t - df(t) / h).clamp(1e-3, 2.0);
-        if (next - t).abs() < 1e-12 {
-            t = next;
-            break;
-        }
-        t = next;
-    }
-    if t.is_finite() && f(t) < f(1.0) {
-        t
-    } else {
-        1.0
-    }
-}
-
-struct Refined {
-    s: DMatrix<f64>,
-    status: RefinementStatus,
-    steps: usize,
-    initial: f64,
-    note: Option<String>,
-}
-
-/// Newton–Kleinman refinement with exact line search; stops at the target residual, on
-/// stagnation, or at the iteration limit.
-fn refine(
-    a: &DMatrix<f64>,
-    f: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    s0: DMatrix<f64>,
-    settings: &CareSettings,
-) -> Result<Refined, DesignError> {
-    let g = f * f.transpose();
-    let mut s = s0;
-    let r0 = compensated::riccati_residual(a, f, q, &s);
-    let (mut res, mut rel, mut w) = (r0.matrix, r0.relative, r0.w);
-    let initial = rel;
-    let mut steps = 0;
-    let mut slow = 0;
-    let mut note = None;
-    let status = loop {
-        if rel <= settings.target_residual {
-            break RefinementStatus::Converged;
-        }
-        if steps >= settings.max_newton_iterations {
-            break RefinementStatus::IterationLimit;
-        }
-        let ak = a - f * w.transpose();
-        let step = match lyapunov::solve_lyapunov(&ak, &(-&res)) {
-            Ok(x) => validate::symmetrised(&x),
-            Err(DesignError::SingularLyapunov { .. }) => {
-                note = Some(
-                    "refinement stopped: the Newton step's Lyapunov equation was singular".into(),
-                );
-                break RefinementStatus::Stagnated;
-            }
-            Err(e) => return Err(e),
-        };
-        let v = &step * &g * &step;
-        let t = line_search(&res, &v);
-        let s_new = validate::symmetrised(&(&s + &step * t));
-        let r_new = compensated::riccati_residual(a, f, q, &s_new);
-        let rel_new = r_new.relative;
-        steps += 1;
-        if rel_new.is_nan() || rel_new >= rel {
-            break RefinementStatus::Stagnated;
-        }
-        let ratio = rel_new / rel;
-        s = s_new;
-        res = r_new.matrix;
-        rel = rel_new;
-        w = r_new.w;
-        if ratio > 0.5 {
-            slow += 1;
-            if slow >= 3 {
-                break if rel <= settings.target_residual {
-                    RefinementStatus::Converged
-                } else {
-                    RefinementStatus::Stagnated
-                };
-            }
-        }
-    };
-    Ok(Refined {
-        s,
-        status,
-        steps,
-        initial,
-        note,
-    })
 }
 
 /// Solves the CARE of eq. 21, AᵀS + SA − SBR⁻¹BᵀS + Q = 0, for the stabilising solution.
@@ -547,22 +394,46 @@ pub fn solve_care(
     } else {
         DVector::from_element(m, 1.0)
     };
-    let ones_n = DVector::from_element(n, 1.0);
-    let b_t = balance::scale_rows_cols(&p.b, &ones_n, &t);
     let r_t = balance::scale_rows_cols(&p.r, &t, &t);
+    // Exact rescaling of extreme magnitudes (a no-op in the ordinary range): Ã = A/σ,
+    // B̃ = B·T/(d·√σ), Q̃ = d²·Q/σ; S = S̃/d², K = T·K̃·√σ/d, poles σ·λ̃ (module `range`).
+    let unstable = || {
+        // On A brought near 1 by a power of two (its entries may be extreme).
+        let e = range::log2_max(&p.a).map_or(0, |l| -l);
+        linalg::eigenvalues(&range::scale_pow2(&p.a, e), "the eigenvalues of A")
+            .map_or(true, |ev| ev.iter().any(|l| l.re.is_nan() || l.re >= 0.0))
+    };
+    let scaled = range::scale_problem(&p.a, unstable, &p.b, &p.q, &t, &r_t, gain_factor)?;
+    let (log2_sigma, log2_d) = (scaled.scaling.log2_sigma, scaled.scaling.log2_d);
+    if scaled.scaling.is_active() {
+        notes.push(format!(
+            "magnitudes beyond 2^±{}: solved with time scaled by 2^{log2_sigma} and states by 2^{log2_d}",
+            range::SAFE_LOG2
+        ));
+    }
+    let (a_s, b_t, q_s) = (scaled.a, scaled.b, scaled.q);
     let f = gain_factor(&b_t, &r_t)?;
     let g = &f * f.transpose();
+    if !(linalg::all_finite(&f) && linalg::all_finite(&g)) {
+        return Err(DesignError::OutOfRange {
+            what: format!(
+                "B·R⁻¹·Bᵀ overflows (largest entry of B {}, smallest eigenvalue of R {})",
+                fmt_num(p.b.amax()),
+                fmt_num(validate::eigen_range(&p.r).0)
+            ),
+        });
+    }
 
     // State scaling x = D·x̃.
     let d = if settings.balance {
-        balance::symplectic_balance(&p.a, &g, &p.q, 100)
+        balance::symplectic_balance(&a_s, &g, &q_s, 100)
     } else {
         DVector::from_element(n, 1.0)
     };
     let dinv = d.map(|x| 1.0 / x);
-    let a_b = balance::similarity(&p.a, &d);
+    let a_b = balance::similarity(&a_s, &d);
     let g_b = balance::scale_rows_cols(&g, &dinv, &dinv);
-    let q_b = balance::scale_rows_cols(&p.q, &d, &d);
+    let q_b = balance::scale_rows_cols(&q_s, &d, &d);
     let f_b = balance::scale_rows_cols(&f, &dinv, &DVector::from_element(m, 1.0));
     let b_b = balance::scale_rows_cols(&b_t, &dinv, &DVector::from_element(m, 1.0));
     let (dmin, dmax) = (d.min(), d.max());
@@ -575,7 +446,10 @@ pub fn solve_care(
     }
 
     let (stab_margin, det_margin) = if settings.structural_checks {
-        structural_checks(&a_b, &f_b, &q_b, settings.rank_tolerance)?
+        structure::structural_checks(
+            &[(&a_b, &b_b, &q_b, log2_sigma), (&p.a, &p.b, &p.q, 0)],
+            settings.rank_tolerance,
+        )?
     } else {
         (f64::NAN, f64::NAN)
     };
@@ -591,10 +465,18 @@ pub fn solve_care(
         }
     }
     let h_norm = h.norm();
+    if !h_norm.is_finite() {
+        return Err(DesignError::OutOfRange {
+            what: format!(
+                "the balanced Hamiltonian's norm overflows (largest entry {})",
+                fmt_num(h.amax())
+            ),
+        });
+    }
     let sign =
         match sign::hamiltonian_sign(&h, settings.max_sign_iterations, settings.sign_tolerance) {
             Ok(s) => s,
-            Err(failure) => return Err(diagnose_sign_failure(&h, h_norm, failure)),
+            Err(failure) => return Err(diagnose_sign_failure(&h, h_norm, failure, log2_sigma)),
         };
     let (candidates, basis_conditioning) = sign::riccati_candidates(&sign.sign);
     if basis_conditioning < 1e-8 {
@@ -603,17 +485,73 @@ pub fn solve_care(
              (σ_min(U₁) = {basis_conditioning:e}): expect a large condition number of the CARE"
         ));
     }
-    let (s0, initial_method) = pick_candidate(&a_b, &f_b, &q_b, candidates)?;
+    // A numerical stage that fails on a Hamiltonian with an eigenvalue (numerically) on the
+    // imaginary axis fails because of it: say so.
+    // With the structural checks passed a stabilising solution exists: failing to find one
+    // is then the problem's conditioning, not its absence.
+    let checked = settings.structural_checks;
+    let g_lost = scaled.g_lost.clone();
+    let magnitudes = scaled.magnitudes.clone();
+    let explain = |e: DesignError| {
+        match axis_eigenvalue(&h, h_norm, log2_sigma) {
+        Some(axis) => axis,
+        None if g_lost.is_some() => DesignError::OutOfRange {
+            what: g_lost.clone().unwrap_or_default(),
+        },
+        // Extreme data: the failure is the range's.
+        None if magnitudes.is_some() => DesignError::OutOfRange {
+            what: format!(
+                "with magnitudes this far apart ({}) the stabilising solution is not resolved in double precision ({})",
+                magnitudes.clone().unwrap_or_default(),
+                match &e {
+                    DesignError::NoStabilisingSolution { reason } => reason.clone(),
+                    other => other.to_string(),
+                }
+            ),
+        },
+        None => match e {
+            DesignError::NoStabilisingSolution { reason } if checked => {
+                DesignError::IllConditioned { reason }
+            }
+            other => other,
+        },
+    }
+    };
+    let (s0, initial_method) = pick_candidate(&a_b, &f_b, &q_b, candidates).map_err(explain)?;
     let refined = refine(&a_b, &f_b, &q_b, s0, settings)?;
-    let (poles, margin, worst) = closed_loop(&a_b, &g_b, &refined.s)?;
+    let (poles_scaled, margin, worst_scaled) = closed_loop(&a_b, &g_b, &refined.s)?;
+    let unscale = |l: &Complex<f64>| {
+        Complex::new(
+            range::ldexp(l.re, log2_sigma),
+            range::ldexp(l.im, log2_sigma),
+        )
+    };
+    let poles: Vec<Complex<f64>> = poles_scaled.iter().map(unscale).collect();
+    let worst = unscale(&worst_scaled);
     if let Some(note) = refined.note {
         notes.push(note);
     }
     let s_b = refined.s;
-    if worst.re.is_nan() || worst.re >= 0.0 {
-        return Err(DesignError::NoStabilisingSolution {
+    if worst_scaled.re.is_nan() || worst_scaled.re >= 0.0 {
+        return Err(explain(DesignError::NoStabilisingSolution {
             reason: format!(
-                "the computed closed loop A − BK has the eigenvalue {worst} with Re ≥ 0"
+                "the computed closed loop A − BK has the eigenvalue {} with Re ≥ 0",
+                crate::error::fmt_complex(worst)
+            ),
+        }));
+    }
+    // Stable in the scaled problem; the poles themselves may leave the range of doubles.
+    if let Some(l) = poles_scaled
+        .iter()
+        .zip(&poles)
+        .find(|(scaled, pole)| !(pole.re < 0.0 && pole.re.is_finite()) && scaled.re < 0.0)
+        .map(|(scaled, _)| scaled)
+    {
+        let e = range::log2_max(&DMatrix::from_element(1, 1, l.re)).map_or(0, |e| e + log2_sigma);
+        return Err(DesignError::OutOfRange {
+            what: format!(
+                "the closed-loop pole with real part of about −{} rad/s is not a double",
+                range::pow2_text(e)
             ),
         });
     }
@@ -625,32 +563,68 @@ pub fn solve_care(
         });
     }
 
-    // Unscale: S = D⁻¹S̃D⁻¹, K = T·K̃·D⁻¹ with K̃ = R̃⁻¹B̃ᵀS̃.
-    let s = validate::symmetrised(&balance::scale_rows_cols(&s_b, &dinv, &dinv));
+    // Unscale: S̃ = D⁻¹S_bD⁻¹ solves the scaled problem, S = S̃/d²; K = T·K_b·D⁻¹·√σ/d with
+    // K_b = R̃⁻¹B_bᵀS_b.
+    let s_scaled = validate::symmetrised(&balance::scale_rows_cols(&s_b, &dinv, &dinv));
     let chol = r_t
         .clone()
         .cholesky()
         .ok_or_else(|| not_positive_definite(&p.r))?;
-    let k_b = chol.solve(&(b_b.transpose() * &s_b));
-    let k = balance::scale_rows_cols(&k_b, &t, &dinv);
+    let (k_unshifted, k_shift) = if scaled.scaling.is_active() {
+        // Extreme magnitudes: K from the unbalanced B̃ and S̃ (balancing may have pushed B_b
+        // out of range), each brought near 1 before their product (which could underflow
+        // although K is a double), the powers of two applied after.
+        let lb = range::log2_max(&b_t).unwrap_or(0);
+        let ls = range::log2_max(&s_scaled).unwrap_or(0);
+        let product = range::scale_pow2(&b_t, -lb).transpose() * range::scale_pow2(&s_scaled, -ls);
+        let ones = DVector::from_element(n, 1.0);
+        (
+            balance::scale_rows_cols(&chol.solve(&product), &t, &ones),
+            log2_sigma / 2 - log2_d + lb + ls,
+        )
+    } else {
+        let k_b = chol.solve(&(b_b.transpose() * &s_b));
+        (balance::scale_rows_cols(&k_b, &t, &dinv), 0)
+    };
+    let k = range::scale_pow2(&k_unshifted, k_shift);
+    let s = range::scale_pow2(&s_scaled, -2 * log2_d);
 
-    let final_res = compensated::riccati_residual(&p.a, &f, &p.q, &s);
+    let final_res = compensated::riccati_residual(&a_s, &f, &q_s, &s_scaled);
     let rel = final_res.relative;
-    let floor = residual_floor(&p.a, &f, &p.q, &s, &final_res.w, final_res.scale);
-    if !s.iter().all(|x| x.is_finite()) || !k.iter().all(|x| x.is_finite()) {
-        return Err(DesignError::NoStabilisingSolution {
-            reason: "the solution overflowed when unscaled".into(),
-        });
+    let floor = residual_floor(&a_s, &f, &q_s, &s_scaled, &final_res.w, final_res.scale);
+    for (name, unscaled, scaled_value, shift) in [
+        ("the stabilising solution S", &s, &s_scaled, -2 * log2_d),
+        ("the gain K", &k, &k_unshifted, k_shift),
+    ] {
+        if !linalg::all_finite(unscaled) {
+            let l = range::log2_max(scaled_value).map_or(0, |l| l + shift);
+            return Err(DesignError::OutOfRange {
+                what: format!(
+                    "{name} has entries of about {}, beyond the largest double ({})",
+                    range::pow2_text(l),
+                    fmt_num(f64::MAX)
+                ),
+            });
+        }
     }
     if rel.is_nan() || rel > settings.accept_residual {
-        return Err(DesignError::NoConvergence {
+        if let Some(magnitudes) = &scaled.magnitudes {
+            return Err(DesignError::OutOfRange {
+                what: format!(
+                    "with magnitudes this far apart ({magnitudes}) the solution is not resolved in double precision (best relative residual {})",
+                    fmt_num(rel)
+                ),
+            });
+        }
+        return Err(explain(DesignError::NoConvergence {
             stage: "the Newton–Kleinman refinement",
             iterations: refined.steps,
             detail: format!(
-                "the relative residual is {rel:e}, above the accepted {:e}",
-                settings.accept_residual
+                "the relative residual is {}, above the accepted {}",
+                fmt_num(rel),
+                fmt_num(settings.accept_residual)
             ),
-        });
+        }));
     }
     match refined.status {
         RefinementStatus::Converged => {}
@@ -675,7 +649,7 @@ pub fn solve_care(
             initial_solution: initial_method,
             newton_iterations: refined.steps,
             refinement: refined.status,
-            state_scaling: (dmin, dmax),
+            state_scaling: (range::ldexp(dmin, log2_d), range::ldexp(dmax, log2_d)),
             stability_margin: margin,
             stabilisability_margin: stab_margin,
             detectability_margin: det_margin,
@@ -759,31 +733,41 @@ fn pick_candidate(
 /// axis when the sign iteration fails (√ε: the accuracy of eigenvalues of a pair ±λ).
 const SIGN_FAILURE_AXIS_TOLERANCE: f64 = 1.5e-8;
 
-fn diagnose_sign_failure(h: &DMatrix<f64>, h_norm: f64, failure: SignFailure) -> DesignError {
+/// [`DesignError::ImaginaryAxisEigenvalue`] if the (balanced, scaled) Hamiltonian `h` has an
+/// eigenvalue within [`SIGN_FAILURE_AXIS_TOLERANCE`]·‖H‖ of the imaginary axis: the reason a
+/// numerical stage failed, when it is the problem's own. `log2_sigma` undoes the solver's
+/// time scaling in the eigenvalue reported.
+fn axis_eigenvalue(h: &DMatrix<f64>, h_norm: f64, log2_sigma: i32) -> Option<DesignError> {
+    let ev = linalg::eigenvalues(h, "the Hamiltonian eigenvalues").ok()?;
+    let (l, dist) = ev
+        .iter()
+        .map(|l| (*l, l.re.abs() / h_norm.max(f64::MIN_POSITIVE)))
+        .min_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal))?;
+    (dist <= SIGN_FAILURE_AXIS_TOLERANCE).then(|| DesignError::ImaginaryAxisEigenvalue {
+        eigenvalue: Complex::new(
+            range::ldexp(l.re, log2_sigma),
+            range::ldexp(l.im, log2_sigma),
+        ),
+        distance: dist,
+        tolerance: SIGN_FAILURE_AXIS_TOLERANCE,
+    })
+}
+
+fn diagnose_sign_failure(
+    h: &DMatrix<f64>,
+    h_norm: f64,
+    failure: SignFailure,
+    log2_sigma: i32,
+) -> DesignError {
     let (iterations, detail) = match failure {
         SignFailure::Singular(k) => (k, "an iterate became singular".to_string()),
-        SignFailure::NoConvergence(k, c) => (k, format!("last relative change {c:e}")),
+        SignFailure::NoConvergence(k, c) => (k, format!("last relative change {}", fmt_num(c))),
     };
-    if let Ok(ev) = linalg::eigenvalues(h, "the Hamiltonian eigenvalues") {
-        if let Some((l, dist)) = ev
-            .iter()
-            .map(|l| (*l, l.re.abs() / h_norm.max(f64::MIN_POSITIVE)))
-            .min_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal))
-        {
-            if dist <= SIGN_FAILURE_AXIS_TOLERANCE {
-                return DesignError::ImaginaryAxisEigenvalue {
-                    eigenvalue: l,
-                    distance: dist,
-                    tolerance: SIGN_FAILURE_AXIS_TOLERANCE,
-                };
-            }
-        }
-    }
-    DesignError::NoConvergence {
+    axis_eigenvalue(h, h_norm, log2_sigma).unwrap_or(DesignError::NoConvergence {
         stage: "the matrix sign function of the Hamiltonian",
         iterations,
         detail,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -821,12 +805,5 @@ mod tests {
                 ..
             })
         ));
-    }
-
-    #[test]
-    fn line_search_is_one_for_a_linear_residual() {
-        let res = DMatrix::identity(2, 2);
-        let v = DMatrix::zeros(2, 2);
-        assert!((line_search(&res, &v) - 1.0).abs() < 1e-12);
     }
 }

@@ -35,7 +35,7 @@
 //!
 //! The reported error estimate is the quadrature estimate plus the tail bound.
 
-use nalgebra::{Complex, DMatrix, DVector, SMatrix, SymmetricEigen, Vector3};
+use nalgebra::{Complex, DMatrix, DVector, SMatrix, Vector3};
 
 use crate::balance;
 use crate::error::DesignError;
@@ -47,6 +47,13 @@ pub use crate::frequency::{
     disturbance_to_error, log_grid, magnitude_phase_deg, observer_filter_response,
 };
 
+/// Largest ratio of the fastest mode's |λ| to the slowest decay rate −Re λ that [`l1_norm`]
+/// accepts ([`DesignError::TooStiff`] beyond): the grid resolves the fastest mode while it
+/// lives and then grows by factors of two, so this bounds the number of steps by about
+/// log₂ of it plus the modes' lifetimes in their own time constants. The paper's and the
+/// tuned designs are near 10⁴.
+pub const MAX_STIFFNESS: f64 = 1e12;
+
 /// Settings of the L1 norm (δ_G) computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct L1Settings {
@@ -57,7 +64,8 @@ pub struct L1Settings {
     pub resolution: f64,
     /// Most refinements (halvings of every step). Default 6.
     pub max_refinements: usize,
-    /// Most samples (steps) on one grid, including the horizon extension. Default 2 000 000.
+    /// Most samples (steps) over all grids together (coarse and refined), including the
+    /// horizon extension: a bound on the work of one norm. Default 2 000 000.
     pub max_samples: usize,
 }
 
@@ -79,14 +87,14 @@ impl L1Settings {
         if !(self.rel_tol.is_finite() && self.rel_tol > 0.0 && self.rel_tol < 1.0) {
             return Err(DesignError::InvalidSettings {
                 field: "rel_tol",
-                value: self.rel_tol.to_string(),
+                value: crate::error::fmt_num(self.rel_tol),
                 reason: "must lie in (0, 1)",
             });
         }
         if !(self.resolution.is_finite() && self.resolution > 0.0 && self.resolution <= 2.0) {
             return Err(DesignError::InvalidSettings {
                 field: "resolution",
-                value: self.resolution.to_string(),
+                value: crate::error::fmt_num(self.resolution),
                 reason: "must lie in (0, 2] (steps of at most two time constants)",
             });
         }
@@ -244,11 +252,19 @@ fn prepare(sys: &StateSpace) -> Result<Prepared, DesignError> {
     let mut modes: Vec<(f64, f64)> = ev.iter().map(|l| (l.norm(), life / -l.re)).collect();
     modes.sort_by(|x, y| y.0.partial_cmp(&x.0).unwrap_or(std::cmp::Ordering::Equal));
     let slowest = ev.iter().map(|l| -l.re).fold(f64::INFINITY, f64::min);
+    let fastest = modes.first().map_or(0.0, |m| m.0);
+    if fastest.is_nan() || slowest.is_nan() || fastest > MAX_STIFFNESS * slowest {
+        return Err(DesignError::TooStiff {
+            fastest_rad_s: fastest,
+            slowest_rad_s: slowest,
+            max_ratio: MAX_STIFFNESS,
+        });
+    }
     let n = a.nrows();
     let certificate = lyapunov::solve_lyapunov(&a, &(-DMatrix::<f64>::identity(n, n)))
         .ok()
         .and_then(|p| {
-            let eig = SymmetricEigen::try_new(p.clone(), f64::EPSILON, linalg::MAX_ITERATIONS)?;
+            let eig = linalg::symmetric_eigen(p.clone())?;
             let lmax = eig.eigenvalues.max();
             let chol = p.clone().cholesky()?;
             let w = (0..c.nrows())
@@ -301,17 +317,24 @@ fn tail_bound(p: &Prepared, x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
     }
 }
 
-fn integrate(p: &Prepared, base_step: f64, split: u32, settings: &L1Settings) -> Run {
+/// One grid: at most `budget` steps (the caller's share of [`L1Settings::max_samples`]).
+fn integrate(
+    p: &Prepared,
+    base_step: f64,
+    split: u32,
+    settings: &L1Settings,
+    budget: usize,
+) -> Result<Run, DesignError> {
     let (nout, nin) = (p.c.nrows(), p.b.ncols());
     let mut cache: Vec<(i32, DMatrix<f64>)> = Vec::new();
-    let mut phi = |level: i32| -> DMatrix<f64> {
+    let mut phi = |level: i32| -> Result<DMatrix<f64>, DesignError> {
         if let Some((_, m)) = cache.iter().find(|(l, _)| *l == level) {
-            return m.clone();
+            return Ok(m.clone());
         }
         let tau = base_step * 2f64.powi(level);
-        let m = (&p.a * tau).exp();
+        let m = linalg::expm(&(&p.a * tau), "the one-step matrix e^{Aτ} of the L1 norm")?;
         cache.push((level, m.clone()));
-        m
+        Ok(m)
     };
     let mut x = p.b.clone();
     let mut y = &p.c * &x;
@@ -337,27 +360,35 @@ fn integrate(p: &Prepared, base_step: f64, split: u32, settings: &L1Settings) ->
             let value = rows.iter().copied().fold(0.0, f64::max);
             let tail = tail_bound(p, &x, &y);
             if tail <= 0.01 * settings.rel_tol * value || value == 0.0 && tail == 0.0 {
-                return Run {
+                return Ok(Run {
                     rows,
                     tail,
                     horizon: t,
                     samples,
                     complete: true,
-                };
+                });
             }
         }
-        if samples >= settings.max_samples {
+        if samples >= budget {
             let tail = tail_bound(p, &x, &y);
-            return Run {
+            return Ok(Run {
                 rows,
                 tail,
                 horizon: t,
                 samples,
                 complete: false,
-            };
+            });
+        }
+        if !linalg::all_finite(&x) {
+            return Err(DesignError::OutOfRange {
+                what: format!(
+                    "the impulse response of the L1 norm stopped being finite at t = {} s",
+                    crate::error::fmt_num(t)
+                ),
+            });
         }
         let fine = level - split as i32;
-        let m = phi(fine);
+        let m = phi(fine)?;
         let tau = base_step * 2f64.powi(fine);
         for _ in 0..sub {
             let xn = &m * &x;
@@ -396,11 +427,15 @@ pub fn l1_norm(sys: &StateSpace, settings: &L1Settings) -> Result<L1Norm, Design
             .map(|(a, b)| a + b)
             .fold(0.0, f64::max)
     };
-    let mut coarse = integrate(&p, base_step, 0, settings);
+    // One budget for all grids: each grid may use what the earlier ones left.
+    let mut left = settings.max_samples;
+    let mut coarse = integrate(&p, base_step, 0, settings, left)?;
+    left = left.saturating_sub(coarse.samples);
     let mut refinements = 0;
     let (fine, diff) = loop {
         refinements += 1;
-        let fine = integrate(&p, base_step, refinements as u32, settings);
+        let fine = integrate(&p, base_step, refinements as u32, settings, left)?;
+        left = left.saturating_sub(fine.samples);
         let diff = coarse
             .rows
             .iter()
@@ -474,7 +509,7 @@ pub fn delta_g_sweep(
         if !(c.is_finite() && c > 0.0) {
             return Err(DesignError::InvalidParameter {
                 name: "scale".into(),
-                value: c.to_string(),
+                value: crate::error::fmt_num(c),
                 reason: "bandwidth scale factors must be positive and finite",
             });
         }

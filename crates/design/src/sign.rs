@@ -133,7 +133,7 @@ pub(crate) struct Candidate {
 
 /// Least-squares solution of M·X = R by SVD (None if the SVD fails or X is not finite).
 fn least_squares(m: DMatrix<f64>, rhs: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    let svd = nalgebra::SVD::try_new(m, true, true, f64::EPSILON, crate::linalg::MAX_ITERATIONS)?;
+    let svd = crate::linalg::svd(m, true, true)?;
     let x = svd.solve(rhs, 0.0).ok()?;
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
@@ -188,15 +188,9 @@ pub(crate) fn riccati_candidates(z: &DMatrix<f64>) -> (Vec<Candidate>, f64) {
     let q = projector.col_piv_qr().q();
     let u1 = q.view((0, 0), (n, n)).into_owned();
     let u2 = q.view((n, 0), (n, n)).into_owned();
-    let sigma = nalgebra::SVD::try_new(
-        u1.clone(),
-        false,
-        false,
-        f64::EPSILON,
-        crate::linalg::MAX_ITERATIONS,
-    )
-    .map(|s| s.singular_values.min())
-    .unwrap_or(f64::NAN);
+    let sigma = crate::linalg::svd(u1.clone(), false, false)
+        .map(|s| s.singular_values.min())
+        .unwrap_or(f64::NAN);
     // S·U₁ = U₂  ⇔  U₁ᵀ·Sᵀ = U₂ᵀ.
     if let Some(x) = u1.transpose().lu().solve(&u2.transpose()) {
         if x.iter().all(|v| v.is_finite()) {

@@ -84,7 +84,7 @@ impl StateSpace {
         let rhs = self.b.map(|x| Complex::new(x, 0.0));
         let x = m.lu().solve(&rhs).ok_or(DesignError::InvalidParameter {
             name: "s".into(),
-            value: s.to_string(),
+            value: crate::error::fmt_complex(s),
             reason: "s is an eigenvalue of A (a pole of the transfer)",
         })?;
         Ok(self.c.map(|v| Complex::new(v, 0.0)) * x + self.d.map(|v| Complex::new(v, 0.0)))
@@ -97,7 +97,7 @@ pub(crate) fn check_bandwidths(g: &[f64]) -> Result<(), DesignError> {
         if !(v.is_finite() && v > 0.0) {
             return Err(DesignError::InvalidParameter {
                 name: format!("g[{i}]"),
-                value: v.to_string(),
+                value: crate::error::fmt_num(v),
                 reason: "observer bandwidths must be positive and finite (eq. 29)",
             });
         }

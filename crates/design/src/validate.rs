@@ -5,7 +5,7 @@
 //! states or inputs are scaled (the CARE of eq. 21 is routinely posed with weights spanning
 //! many decades, e.g. Table 2's Q = diag(700, …, 0.002, 15)).
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
 
 use crate::error::DesignError;
 
@@ -115,10 +115,19 @@ pub(crate) fn symmetrised(m: &DMatrix<f64>) -> DMatrix<f64> {
     (m + m.transpose()) * 0.5
 }
 
-/// Smallest and largest eigenvalue of the symmetric matrix `m` (unscaled, for messages).
-fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
-    match SymmetricEigen::try_new(m.clone(), f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
-        Some(e) => (e.eigenvalues.min(), e.eigenvalues.max()),
+/// Smallest and largest eigenvalue of the symmetric matrix `m` (for messages), computed on
+/// `m` scaled by a power of two to a largest entry near 1 (so that entries near the ends of
+/// the floating-point range do not overflow) and scaled back; NaN if `m` is not finite or
+/// the eigen solver fails.
+pub(crate) fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
+    let big = m.amax();
+    let scale = if big.is_finite() && big > 0.0 {
+        crate::balance::nearest_power_of_two(big)
+    } else {
+        1.0
+    };
+    match crate::linalg::symmetric_eigen(m / scale) {
+        Some(e) => (e.eigenvalues.min() * scale, e.eigenvalues.max() * scale),
         None => (f64::NAN, f64::NAN),
     }
 }
@@ -146,7 +155,7 @@ fn scaled_min_eigenvalue(m: &DMatrix<f64>, tol: f64) -> f64 {
         }
     }
     let scaled = DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j]);
-    match SymmetricEigen::try_new(scaled, f64::EPSILON, crate::linalg::MAX_ITERATIONS) {
+    match crate::linalg::symmetric_eigen(scaled) {
         Some(e) => e.eigenvalues.min(),
         None => f64::NAN,
     }

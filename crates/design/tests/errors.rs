@@ -106,7 +106,7 @@ fn non_finite_entry() {
     );
     assert!(
         e.to_string()
-            .contains("non-finite entry NaN at row 1, column 1"),
+            .contains("non-finite entry (not a number) at row 1, column 1"),
         "{e}"
     );
 }

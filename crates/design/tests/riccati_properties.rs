@@ -156,7 +156,11 @@ fn scaled_min_eigenvalue(s: &DMatrix<f64>) -> f64 {
         }
     });
     let sh = DMatrix::from_fn(n, n, |i, j| s[(i, j)] * w[i] * w[j]);
-    SymmetricEigen::new(sh).eigenvalues.min()
+    // Bounded iteration (nalgebra's `new` would iterate without limit).
+    SymmetricEigen::try_new(sh, f64::EPSILON, 10_000)
+        .expect("the symmetric QR converges")
+        .eigenvalues
+        .min()
 }
 
 /// Rounding-error level of the relative residual, estimated here independently of the
