@@ -13,9 +13,10 @@ use hexadob_control::{
     AttitudeController, ControllerSettings, FeedbackLaw, MixerLimits, ObserverSettings,
     ObserverStart, PidGains, Real, RotorGeometry,
 };
+use hexadob_design::linalg::eigenvalues;
 use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
-use nalgebra::{Complex, SMatrix, Vector3};
+use nalgebra::{Complex, DMatrix, SMatrix, Vector3};
 
 /// The gain the controller flies with, and how it was obtained.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,9 +40,7 @@ impl ControllerDesign {
     pub fn for_scenario(scenario: &Scenario) -> Result<Self, SimError> {
         let c = &scenario.controller;
         let v_nominal = scenario.vehicle.v_diag();
-        let design_err = |e: hexadob_design::DesignError| SimError::Design {
-            message: e.to_string(),
-        };
+        let design_err = |source: hexadob_design::DesignError| SimError::Design { source };
         let (k, poles, residual) = match c.kind {
             ControllerKind::Lqr | ControllerKind::LqrDob => {
                 let q = SMatrix::<f64, 9, 9>::from_diagonal(&c.q_diag.into());
@@ -62,12 +61,16 @@ impl ControllerDesign {
             }
             ControllerKind::Pid => {
                 let gains = PidGains::pole_placement(&v_nominal, &c.pid_bandwidth_rad_s.into())
-                    .map_err(|e| SimError::Controller {
-                        message: e.to_string(),
-                    })?;
+                    .map_err(|source| SimError::Controller { source })?;
                 let k = gains.to_gain_matrix();
                 let (a, b) = attitude_model(&v_nominal).map_err(design_err)?;
-                let poles = (a - b * k).complex_eigenvalues().iter().copied().collect();
+                // Bounded QR: nalgebra's complex_eigenvalues loops for ever on some inputs.
+                let a_cl = a - b * k;
+                let poles = eigenvalues(
+                    &DMatrix::from_column_slice(9, 9, a_cl.as_slice()),
+                    "the PID closed loop A − BK",
+                )
+                .map_err(design_err)?;
                 (k, poles, None)
             }
         };
@@ -130,9 +133,7 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
 impl FlightController {
     /// Builds the flight code for a scenario and its design.
     pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
-        let err = |e: hexadob_control::SettingsError| SimError::Controller {
-            message: e.to_string(),
-        };
+        let err = |source: hexadob_control::SettingsError| SimError::Controller { source };
         Ok(match scenario.controller.precision {
             Precision::F64 => Self::F64(Box::new(
                 AttitudeController::new(settings::<f64>(scenario, design)).map_err(err)?,

@@ -17,6 +17,7 @@
 //! beyond the rotors; the paper's Fig. 15 (Δ̂ ≈ w) only holds for `input`.
 //! This module only produces the numbers; the caller applies them.
 
+use hexadob_design::error::Num;
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -29,6 +30,12 @@ use crate::error::{
 
 /// Most samples a single gust component may hold per axis (bounds memory: 10⁷ samples ≈ 80 MB per axis).
 pub const MAX_GUST_SAMPLES: usize = 10_000_000;
+
+/// Most memory the precomputed tables of one run's disturbance may take together, bytes
+/// (256 MiB): the gusts' samples (3 axes × 8 bytes per sample) and the loaded series (32
+/// bytes per row). Checked when the scenario is validated (gusts) and when the series are
+/// loaded, before any run: [`DisturbanceSettings::check_table_budget`].
+pub const MAX_TABLE_BYTES: u64 = 256 << 20;
 
 /// Where the disturbance enters the plant (PAPER-NOTES, "Units of w(t)").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -49,11 +56,13 @@ pub enum Entry {
 #[serde(deny_unknown_fields)]
 pub struct SineSpec {
     /// Amplitude A per axis (φ, θ, ψ), in the units of the entry point.
+    #[serde(deserialize_with = "crate::toml_input::sine_amplitude")]
     pub amplitude: [f64; 3],
     /// Angular frequency ω per axis, rad/s.
+    #[serde(deserialize_with = "crate::toml_input::sine_frequency_rad_s")]
     pub frequency_rad_s: [f64; 3],
     /// Phase φ per axis, rad (default 0).
-    #[serde(default)]
+    #[serde(deserialize_with = "crate::toml_input::sine_phase_rad", default)]
     pub phase_rad: [f64; 3],
 }
 
@@ -98,6 +107,7 @@ impl SineSpec {
 #[serde(deny_unknown_fields)]
 pub struct ConstantSpec {
     /// The constant per axis, in the units of the entry point.
+    #[serde(deserialize_with = "crate::toml_input::constant_value")]
     pub value: [f64; 3],
 }
 
@@ -109,6 +119,7 @@ pub struct StepSpec {
     /// Time of the step, s.
     pub time_s: f64,
     /// Value after the step per axis, in the units of the entry point.
+    #[serde(deserialize_with = "crate::toml_input::step_value")]
     pub value: [f64; 3],
 }
 
@@ -137,8 +148,10 @@ fn default_sample_period_s() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct GustSpec {
     /// Stationary standard deviation σ per axis, in the units of the entry point.
+    #[serde(deserialize_with = "crate::toml_input::gust_std_dev")]
     pub std_dev: [f64; 3],
     /// Correlation time τ per axis, s (autocorrelation e^{−|s|/τ}).
+    #[serde(deserialize_with = "crate::toml_input::gust_correlation_time_s")]
     pub correlation_time_s: [f64; 3],
     /// Seed of the ChaCha8 generator (default 0); axis j uses stream j.
     #[serde(default)]
@@ -210,6 +223,43 @@ impl DisturbanceSettings {
         self.validate_at("disturbance")
     }
 
+    /// Bytes of the gusts' precomputed samples for a run of `horizon_s` seconds (3 axes ×
+    /// 8 bytes × (⌈horizon/h⌉ + 1) samples per gust, as [`GaussMarkovGust::new`] makes them).
+    /// Fails as the gust itself would for one beyond [`MAX_GUST_SAMPLES`].
+    pub fn gust_table_bytes(&self, horizon_s: f64) -> Result<f64, SimError> {
+        let mut bytes = 0.0;
+        for (i, g) in self.gust.iter().enumerate() {
+            let n = GaussMarkovGust::samples_for(g, horizon_s, &format!("disturbance.gust[{i}]"))?;
+            bytes += 24.0 * n as f64;
+        }
+        Ok(bytes)
+    }
+
+    /// Fails, naming the figures, if the gusts' tables for `horizon_s` plus `series_bytes`
+    /// of loaded series exceed [`MAX_TABLE_BYTES`] (or a gust alone its sample limit).
+    pub fn check_table_budget(&self, horizon_s: f64, series_bytes: u64) -> Result<(), SimError> {
+        let gusts = self.gust_table_bytes(horizon_s)?;
+        let total = gusts + series_bytes as f64;
+        if total.is_nan() || total > MAX_TABLE_BYTES as f64 {
+            let mib = |b: f64| Num(b / f64::from(1u32 << 20));
+            return Err(SimError::invalid(
+                "disturbance",
+                format!(
+                    "its precomputed tables would take {} MiB ({} gust(s): {} MiB for a {} s run; \
+                     series: {} MiB), above the budget of {} MiB; use a longer \
+                     gust sample_period_s, fewer components or a shorter run",
+                    mib(total),
+                    self.gust.len(),
+                    mib(gusts),
+                    Num(horizon_s),
+                    mib(series_bytes as f64),
+                    mib(MAX_TABLE_BYTES as f64)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// As [`DisturbanceSettings::validate`], naming fields `<prefix>.<list>[i].<field>`.
     pub fn validate_at(&self, prefix: &str) -> Result<(), SimError> {
         for (i, s) in self.sine.iter().enumerate() {
@@ -263,7 +313,10 @@ impl GaussMarkovGust {
         Self::new_at(spec, horizon_s, "gust")
     }
 
-    fn new_at(spec: &GustSpec, horizon_s: f64, prefix: &str) -> Result<Self, SimError> {
+    /// The number of samples per axis for `horizon_s` (at least two, so that interpolation
+    /// always has an interval), or an error naming `<prefix>.sample_period_s` beyond
+    /// [`MAX_GUST_SAMPLES`].
+    fn samples_for(spec: &GustSpec, horizon_s: f64, prefix: &str) -> Result<usize, SimError> {
         spec.validate_at(prefix)?;
         require_non_negative("horizon_s", horizon_s)?;
         let h = spec.sample_period_s;
@@ -272,12 +325,19 @@ impl GaussMarkovGust {
             return Err(SimError::invalid(
                 format!("{prefix}.sample_period_s"),
                 format!(
-                    "must give at most {MAX_GUST_SAMPLES} samples over the horizon of {horizon_s} s, got {h} (that is {intervals} samples)"
+                    "must give at most {MAX_GUST_SAMPLES} samples over the horizon of {} s, got {} (that is {} samples)",
+                    Num(horizon_s),
+                    Num(h),
+                    Num(intervals)
                 ),
             ));
         }
-        // At least two samples so that interpolation always has an interval.
-        let n = (intervals as usize).max(1) + 1;
+        Ok((intervals as usize).max(1) + 1)
+    }
+
+    fn new_at(spec: &GustSpec, horizon_s: f64, prefix: &str) -> Result<Self, SimError> {
+        let n = Self::samples_for(spec, horizon_s, prefix)?;
+        let h = spec.sample_period_s;
         let samples = std::array::from_fn(|j| {
             let sigma = spec.std_dev[j];
             let a = (-h / spec.correlation_time_s[j]).exp();
@@ -331,166 +391,7 @@ impl GaussMarkovGust {
     }
 }
 
-/// A time series w(t_k) (three axes) with strictly increasing times,
-/// linearly interpolated and held at its ends.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TimeSeries {
-    t_s: Vec<f64>,
-    value: Vec<[f64; 3]>,
-}
-
-/// The header a CSV series must have.
-pub const SERIES_CSV_HEADER: [&str; 4] = ["t_s", "w_phi", "w_theta", "w_psi"];
-
-impl TimeSeries {
-    /// A series from times (s, strictly increasing, finite) and values (finite).
-    ///
-    /// Errors name `series.t_s[k]`/`series.value[k]`, or `series` if empty or the lengths differ.
-    pub fn new(t_s: Vec<f64>, value: Vec<[f64; 3]>) -> Result<Self, SimError> {
-        if t_s.is_empty() {
-            return Err(SimError::invalid(
-                "series",
-                "must have at least one sample, got none",
-            ));
-        }
-        if t_s.len() != value.len() {
-            return Err(SimError::invalid(
-                "series",
-                format!(
-                    "must have as many values as times, got {} times and {} values",
-                    t_s.len(),
-                    value.len()
-                ),
-            ));
-        }
-        for (k, (&t, v)) in t_s.iter().zip(value.iter()).enumerate() {
-            require_finite(&format!("series.t_s[{k}]"), t)?;
-            require_each(&format!("series.value[{k}]"), v, require_finite)?;
-            if k > 0 && t <= t_s[k - 1] {
-                return Err(SimError::invalid(
-                    format!("series.t_s[{k}]"),
-                    format!(
-                        "must be greater than the previous time {}, got {t}",
-                        t_s[k - 1]
-                    ),
-                ));
-            }
-        }
-        Ok(Self { t_s, value })
-    }
-
-    /// Parses CSV text with header `t_s,w_phi,w_theta,w_psi` and one sample a line.
-    ///
-    /// Fields are separated by commas (no quoting) and may be padded with
-    /// spaces; `\n` or `\r\n` line ends; blank lines and lines starting with
-    /// `#` are skipped (but counted for line numbers). Errors ([`SimError::BadSeries`]) name the line (1-based) and
-    /// the reason: wrong header, wrong column count, a field that is not a
-    /// number or not finite, a time not greater than the previous one, no data.
-    pub fn from_csv_str(text: &str) -> Result<Self, SimError> {
-        let header = SERIES_CSV_HEADER.join(",");
-        let mut rows = text
-            .lines()
-            .zip(1_u64..)
-            .map(|(l, n)| (l.trim(), n))
-            .filter(|(l, _)| !l.is_empty() && !l.starts_with('#'));
-        let header_line = match rows.next() {
-            None => {
-                return Err(SimError::BadSeries {
-                    line: 1,
-                    reason: format!("empty text, expected the header `{header}`"),
-                })
-            }
-            Some((l, line)) => {
-                if l.split(',').map(str::trim).ne(SERIES_CSV_HEADER) {
-                    return Err(SimError::BadSeries {
-                        line,
-                        reason: format!("header must be `{header}`, got `{l}`"),
-                    });
-                }
-                line
-            }
-        };
-        let mut t_s: Vec<f64> = Vec::new();
-        let mut value = Vec::new();
-        let mut last_line = header_line;
-        for (l, line) in rows {
-            last_line = line;
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            if fields.len() != 4 {
-                return Err(SimError::BadSeries {
-                    line,
-                    reason: format!("expected 4 columns, got {}", fields.len()),
-                });
-            }
-            let mut nums = [0.0_f64; 4];
-            for ((x, field), name) in nums.iter_mut().zip(&fields).zip(SERIES_CSV_HEADER) {
-                *x = field.parse().map_err(|_| SimError::BadSeries {
-                    line,
-                    reason: format!("{name} is not a number: `{field}`"),
-                })?;
-                if !x.is_finite() {
-                    return Err(SimError::BadSeries {
-                        line,
-                        reason: format!("{name} must be finite, got {x}"),
-                    });
-                }
-            }
-            let [t, a, b, c] = nums;
-            if let Some(&prev) = t_s.last() {
-                if t <= prev {
-                    return Err(SimError::BadSeries {
-                        line,
-                        reason: format!(
-                            "t_s must be strictly increasing: {t} s is not greater than the previous {prev} s"
-                        ),
-                    });
-                }
-            }
-            t_s.push(t);
-            value.push([a, b, c]);
-        }
-        if t_s.is_empty() {
-            return Err(SimError::BadSeries {
-                line: last_line + 1,
-                reason: "no data rows after the header".to_owned(),
-            });
-        }
-        Ok(Self { t_s, value })
-    }
-
-    /// Sample times, s.
-    pub fn t_s(&self) -> &[f64] {
-        &self.t_s
-    }
-
-    /// Sample values (φ, θ, ψ axes).
-    pub fn values(&self) -> &[[f64; 3]] {
-        &self.value
-    }
-
-    /// Linear interpolation; the first value before the first time, the last after the last.
-    pub fn value(&self, t_s: f64) -> Vector3<f64> {
-        let n = self.t_s.len();
-        // `new` and `from_csv_str` guarantee n ≥ 1.
-        let first = self.value.first().copied().unwrap_or([0.0; 3]);
-        let last = self.value.last().copied().unwrap_or([0.0; 3]);
-        if n < 2 || t_s.is_nan() || t_s <= self.t_s[0] {
-            return Vector3::from(first);
-        }
-        if t_s >= self.t_s[n - 1] {
-            return Vector3::from(last);
-        }
-        // First index with t_k > t; 1 ≤ k ≤ n − 1 here.
-        let k = self.t_s.partition_point(|&tk| tk <= t_s);
-        let (t0, t1) = (self.t_s[k - 1], self.t_s[k]);
-        let frac = (t_s - t0) / (t1 - t0);
-        let (v0, v1) = (
-            Vector3::from(self.value[k - 1]),
-            Vector3::from(self.value[k]),
-        );
-        v0 + (v1 - v0) * frac
-    }
-}
+pub use crate::series::{TimeSeries, SERIES_CSV_HEADER};
 
 /// One term of the sum.
 #[derive(Debug, Clone, PartialEq)]
@@ -551,6 +452,10 @@ impl Disturbance {
                 got: series_data.len(),
             });
         }
+        settings.check_table_budget(
+            horizon_s,
+            series_data.iter().map(TimeSeries::table_bytes).sum(),
+        )?;
         let mut components = Vec::new();
         components.extend(settings.sine.iter().copied().map(Component::Sine));
         components.extend(

@@ -5,6 +5,7 @@
 //! path such as `vehicle.inertia_kg_m2[1]`, or a line of CSV text) and *why*,
 //! so that a scenario author can fix the input without reading the code.
 
+use hexadob_design::error::Num;
 use thiserror::Error;
 
 /// Everything that can go wrong while building the simulator's parts.
@@ -52,22 +53,53 @@ pub enum SimError {
         message: String,
     },
 
-    /// The LQR design of the scenario's controller failed (eqs. 20–23).
-    #[error("controller design: {message}")]
+    /// The LQR design of the scenario's controller failed (eqs. 20–23), or its closed-loop
+    /// poles could not be computed.
+    #[error("controller design: {source}")]
     Design {
-        /// The design tool's message.
-        message: String,
+        /// The design tool's error.
+        #[source]
+        source: hexadob_design::DesignError,
     },
 
     /// The flight controller rejected its settings.
-    #[error("controller settings: {message}")]
+    #[error("controller settings: {source}")]
     Controller {
-        /// The controller's message, naming the field.
-        message: String,
+        /// The controller's error, naming the field.
+        #[source]
+        source: hexadob_control::SettingsError,
+    },
+
+    /// The flight controller rejected (held its last command instead of using) more of
+    /// its samples than a run may: the run's numbers would describe a controller that did
+    /// not run. See [`crate::metrics::MAX_REJECTED_FRACTION`].
+    #[error(
+        "the controller rejected {rejected} of its first {steps} samples (the first at t = {} s: {reason}), more than the {} % a run may reject; the results would not describe the controller",
+        Num(*.first_t_s), Num(100.0 * crate::metrics::MAX_REJECTED_FRACTION)
+    )]
+    InputRejected {
+        /// Samples rejected so far.
+        rejected: u64,
+        /// Samples run so far.
+        steps: u64,
+        /// Time of the first rejected sample, s.
+        first_t_s: f64,
+        /// Why the first was rejected.
+        reason: &'static str,
+    },
+
+    /// The sample sink of [`crate::Simulation::run_with`] failed (writing the time series).
+    #[error("recording the samples failed at t = {} s", Num(*.t_s))]
+    Recording {
+        /// Simulated time of the sample that could not be recorded, s.
+        t_s: f64,
+        /// The sink's error.
+        #[source]
+        source: crate::run::SinkError,
     },
 
     /// The closed loop left the region where the simulation means anything.
-    #[error("simulation diverged at t = {t_s:.4} s: {reason}")]
+    #[error("simulation diverged at t = {} s: {reason}", Num(*.t_s))]
     Diverged {
         /// Simulated time of the failure, s.
         t_s: f64,
@@ -93,7 +125,7 @@ pub fn require_positive(field: &str, value: f64) -> Result<(), SimError> {
     } else {
         Err(SimError::invalid(
             field,
-            format!("must be positive and finite, got {value}"),
+            format!("must be positive and finite, got {}", Num(value)),
         ))
     }
 }
@@ -105,7 +137,7 @@ pub fn require_non_negative(field: &str, value: f64) -> Result<(), SimError> {
     } else {
         Err(SimError::invalid(
             field,
-            format!("must be non-negative and finite, got {value}"),
+            format!("must be non-negative and finite, got {}", Num(value)),
         ))
     }
 }
@@ -117,7 +149,7 @@ pub fn require_finite(field: &str, value: f64) -> Result<(), SimError> {
     } else {
         Err(SimError::invalid(
             field,
-            format!("must be finite, got {value}"),
+            format!("must be finite, got {}", Num(value)),
         ))
     }
 }

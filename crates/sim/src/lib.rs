@@ -13,11 +13,12 @@
 //! | [`plant`] | quaternion attitude (eq. 2), Euler's equation (eq. 4), RK4, Euler angles (eq. 1) |
 //! | [`euler_tracking`] | eq. 1 read backwards sample after sample, mostly without atan2 |
 //! | [`rotors`] | rotor speed limits and first-order motor lag |
-//! | [`disturbance`] | w(t): eq. 48 sines, constants, steps, gusts, series |
+//! | [`disturbance`] | w(t): eq. 48 sines, constants, steps, gusts, series (CSV in `series`); the memory budget of their tables |
 //! | [`sensors`] | gyro noise and bias, attitude noise, delay |
-//! | [`scenario`] | the TOML scenario format |
+//! | [`scenario`] | the TOML scenario format (checked in `validation`) |
+//! | [`toml_input`] | exact-length arrays and bounded error messages of scenario files |
 //! | [`controllers`] | the scenario's controller design and flight code (f64/f32) |
-//! | [`run`] | the closed loop and the true Δ (eq. 26) |
+//! | [`run`] | the closed loop and the true Δ (eq. 26); samples streamed to a [`SampleSink`] |
 //! | [`metrics`] | errors, ultimate bounds, estimate quality |
 //!
 //! ```
@@ -53,7 +54,10 @@ pub mod rotors;
 pub mod run;
 pub mod scenario;
 pub mod sensors;
+mod series;
+pub mod toml_input;
 pub mod tuning;
+mod validation;
 pub mod vehicle;
 
 pub use controllers::ControllerDesign;
@@ -62,7 +66,7 @@ pub use error::SimError;
 pub use metrics::{AxisMetrics, Metrics};
 pub use plant::{AttitudeState, Plant};
 pub use rotors::{RotorBank, RotorSettings};
-pub use run::{RunOutput, Sample, Simulation};
+pub use run::{NoRecording, RunOutput, RunSummary, Sample, SampleSink, Simulation, SinkError};
 pub use scenario::Scenario;
 pub use sensors::{SensorSettings, Sensors};
 pub use vehicle::{VehicleParams, VehicleScales};

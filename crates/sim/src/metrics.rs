@@ -12,9 +12,17 @@
 //!
 //! At the top level: `settle_time_s`, `saturation_fraction` (share of
 //! controller steps in which the mixer limited thrust or torque),
+//! `rejected_steps` (samples the controller rejected and held its last command
+//! for: a run fails once more than [`MAX_REJECTED_FRACTION`] of them are),
 //! `steps` (controller steps) and `wall_time_s`.
 
 use serde::{Deserialize, Serialize};
+
+/// Largest share of its samples the controller may reject in a run (1 %):
+/// beyond, the run fails ([`crate::SimError::InputRejected`]), since its
+/// numbers would describe a controller that held stale commands. Below, the
+/// count is in [`Metrics::rejected_steps`] and the CLI says so.
+pub const MAX_REJECTED_FRACTION: f64 = 0.01;
 
 /// Metrics of one axis.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -70,6 +78,10 @@ pub struct Metrics {
     pub rotor_limit_fraction: f64,
     /// Controller steps in which |θ| exceeded the controller's pitch guard.
     pub near_singularity_steps: u64,
+    /// Samples the controller rejected (a non-finite measurement or reference,
+    /// or a bad step size): it held its last command instead.
+    #[serde(default)]
+    pub rejected_steps: u64,
     /// Controller steps run.
     pub steps: u64,
     /// Wall-clock time of the closed loop, s.
@@ -90,6 +102,7 @@ pub struct MetricsAccumulator {
     saturated: u64,
     rotor_limited: u64,
     near_singularity: u64,
+    rejected: u64,
 }
 
 /// One controller sample's worth of metric inputs.
@@ -111,6 +124,8 @@ pub struct MetricSample {
     pub rotor_limited: bool,
     /// The controller's singularity flag.
     pub near_singularity: bool,
+    /// The controller rejected the sample (held its last command).
+    pub rejected: bool,
 }
 
 impl MetricsAccumulator {
@@ -148,6 +163,7 @@ impl MetricsAccumulator {
         self.saturated += u64::from(s.saturated);
         self.rotor_limited += u64::from(s.rotor_limited);
         self.near_singularity += u64::from(s.near_singularity);
+        self.rejected += u64::from(s.rejected);
     }
 
     /// The metrics so far.
@@ -172,6 +188,7 @@ impl MetricsAccumulator {
             saturation_fraction: self.saturated as f64 / n,
             rotor_limit_fraction: self.rotor_limited as f64 / n,
             near_singularity_steps: self.near_singularity,
+            rejected_steps: self.rejected,
             steps: self.n,
             wall_time_s,
         }
@@ -192,6 +209,7 @@ mod tests {
             saturated: t_s > 1.5,
             rotor_limited: false,
             near_singularity: false,
+            rejected: t_s == 1.0,
         }
     }
 
@@ -215,5 +233,6 @@ mod tests {
         assert!((m.axes.theta.dob_estimate_rms - 1.0).abs() < 1e-15);
         assert_eq!(m.axes.theta.max_abs_u, 3.0);
         assert!((m.saturation_fraction - 0.2).abs() < 1e-15);
+        assert_eq!(m.rejected_steps, 1);
     }
 }

@@ -11,6 +11,7 @@
 //! neither limits nor lag ("certain limit (upper and lower saturation values)"
 //! is mentioned with eq. 10); the defaults make both inactive for its cases.
 
+use hexadob_design::error::Num;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_non_negative, SimError};
@@ -57,7 +58,8 @@ impl RotorSettings {
                 format!("{prefix}.speed_max_rad_s"),
                 format!(
                     "must be greater than speed_min_rad_s = {}, got {}",
-                    self.speed_min_rad_s, self.speed_max_rad_s
+                    Num(self.speed_min_rad_s),
+                    Num(self.speed_max_rad_s)
                 ),
             ));
         }

@@ -19,7 +19,17 @@
 //!
 //! The run stops with [`SimError::Diverged`] when the state stops being
 //! finite or |θ| reaches `max_abs_pitch_deg` (the Euler-angle error model is
-//! singular at 90°, Remark 5).
+//! singular at 90°, Remark 5), and with [`SimError::InputRejected`] when the
+//! controller rejects more than [`crate::metrics::MAX_REJECTED_FRACTION`] of
+//! its samples (holding its last command instead of using them).
+//!
+//! ## Recording
+//!
+//! Every `output_every`-th sample goes to a [`SampleSink`] as the loop makes
+//! it, so that memory stays flat in the run length: the CLI writes each as a
+//! CSV row. [`NoRecording`] compiles the recording out of the loop (its
+//! [`SampleSink::RECORDS`] is `false`); a `Vec<Sample>` keeps every sample
+//! (what [`Simulation::run`] returns: for short runs and tests).
 
 use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
@@ -34,6 +44,7 @@ use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
 use nalgebra::{UnitQuaternion, Vector3};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// One recorded controller sample (one row of `timeseries.csv`).
@@ -116,6 +127,95 @@ impl Sample {
     }
 }
 
+/// Why a [`SampleSink`] could not take a sample: the sink's own error, kept as the
+/// source (Display says only that the sink failed).
+#[derive(Debug, Clone)]
+pub struct SinkError(Arc<dyn std::error::Error + Send + Sync + 'static>);
+
+impl SinkError {
+    /// Wraps the sink's error.
+    pub fn new(e: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self(Arc::new(e))
+    }
+
+    /// The sink's error.
+    pub fn inner(&self) -> &(dyn std::error::Error + Send + Sync + 'static) {
+        &*self.0
+    }
+}
+
+impl std::fmt::Display for SinkError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("the sample sink failed")
+    }
+}
+
+impl std::error::Error for SinkError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
+
+impl PartialEq for SinkError {
+    /// The same error (the sink's errors need not be comparable).
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// Where the recorded samples of a run go, in order, as the loop makes them.
+pub trait SampleSink {
+    /// Whether the loop builds and hands over samples at all. `false` (as for
+    /// [`NoRecording`]) removes the recording from the loop at compile time.
+    const RECORDS: bool = true;
+
+    /// Takes one recorded sample. An error stops the run with
+    /// [`SimError::Recording`].
+    fn record(&mut self, sample: &Sample) -> Result<(), SinkError>;
+}
+
+/// Records nothing: the loop as fast as it goes (`hexadob bench`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoRecording;
+
+impl SampleSink for NoRecording {
+    const RECORDS: bool = false;
+
+    #[inline(always)]
+    fn record(&mut self, _: &Sample) -> Result<(), SinkError> {
+        Ok(())
+    }
+}
+
+/// Keeps every sample in memory (about 230 bytes each).
+impl SampleSink for Vec<Sample> {
+    #[inline]
+    fn record(&mut self, sample: &Sample) -> Result<(), SinkError> {
+        self.push(*sample);
+        Ok(())
+    }
+}
+
+impl<S: SampleSink + ?Sized> SampleSink for &mut S {
+    const RECORDS: bool = S::RECORDS;
+
+    #[inline(always)]
+    fn record(&mut self, sample: &Sample) -> Result<(), SinkError> {
+        (**self).record(sample)
+    }
+}
+
+/// What [`Simulation::run_with`] reports (the samples went to the sink).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// The metrics of the whole run.
+    pub metrics: Metrics,
+    /// Whether rotor speeds are modelled (and recorded).
+    pub rotors_modelled: bool,
+    /// Samples handed to the sink.
+    pub recorded: u64,
+}
+
 /// What a run produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOutput {
@@ -188,9 +288,7 @@ impl Simulation {
                 hover_sq,
             )?),
         };
-        let h = 1.0 / scenario.controller.rate_hz;
-        let disturbance =
-            Disturbance::build(&scenario.disturbance, sim.duration_s + 2.0 * h, series)?;
+        let disturbance = Disturbance::build(&scenario.disturbance, scenario.horizon_s(), series)?;
         let sensors = Sensors::new(&scenario.sensors)?;
         Ok(Self {
             design,
@@ -226,14 +324,50 @@ impl Simulation {
         self.world.v_true
     }
 
-    /// Runs the scenario. With `record`, every `output_every`-th sample is
-    /// kept; `progress` is called with the fraction done about a hundred times.
+    /// Whether rotor speeds are modelled (the time series then has
+    /// [`ROTOR_COLUMNS`]).
+    pub fn rotors_modelled(&self) -> bool {
+        self.world.rotors.is_some()
+    }
+
+    /// Runs the scenario, keeping every `output_every`-th sample in memory if
+    /// `record` (memory grows with the run: for long runs use
+    /// [`Simulation::run_with`] and a sink that writes them out); `progress`
+    /// is called with the fraction done about a hundred times.
     pub fn run(&mut self, record: bool, progress: impl FnMut(f64)) -> Result<RunOutput, SimError> {
+        if record {
+            let s = &self.world.scenario.simulation;
+            let steps = (s.duration_s * self.world.scenario.controller.rate_hz).round() as u64;
+            let mut samples = Vec::with_capacity((steps / u64::from(s.output_every) + 1) as usize);
+            let summary = self.run_with(&mut samples, progress)?;
+            Ok(RunOutput {
+                samples,
+                metrics: summary.metrics,
+                rotors_modelled: summary.rotors_modelled,
+            })
+        } else {
+            let summary = self.run_with(&mut NoRecording, progress)?;
+            Ok(RunOutput {
+                samples: Vec::new(),
+                metrics: summary.metrics,
+                rotors_modelled: summary.rotors_modelled,
+            })
+        }
+    }
+
+    /// Runs the scenario, handing every `output_every`-th sample to `sink` as
+    /// it is made; `progress` is called with the fraction done about a hundred
+    /// times.
+    pub fn run_with<S: SampleSink>(
+        &mut self,
+        sink: &mut S,
+        progress: impl FnMut(f64),
+    ) -> Result<RunSummary, SimError> {
         // One loop per precision of the flight code, so that an f64
         // controller's command is read in place.
         match &mut self.controller {
-            FlightController::F64(c) => self.world.run(c, record, progress),
-            FlightController::F32(c) => self.world.run(c, record, progress),
+            FlightController::F64(c) => self.world.run(c, sink, progress),
+            FlightController::F32(c) => self.world.run(c, sink, progress),
         }
     }
 }
@@ -284,12 +418,12 @@ impl World {
     }
 
     /// The closed loop with `controller`, the flight code in precision `T`.
-    fn run<T: Real>(
+    fn run<T: Real, S: SampleSink>(
         &mut self,
         controller: &mut AttitudeController<T>,
-        record: bool,
+        sink: &mut S,
         mut progress: impl FnMut(f64),
-    ) -> Result<RunOutput, SimError> {
+    ) -> Result<RunSummary, SimError> {
         let started = Instant::now();
         let sim = self.scenario.simulation;
         let h = 1.0 / self.scenario.controller.rate_hz;
@@ -299,11 +433,8 @@ impl World {
         let output_every = u64::from(sim.output_every);
         let max_pitch_rad = sim.max_abs_pitch_deg.to_radians();
         let mut acc = MetricsAccumulator::new(sim.settle_time_s());
-        let mut samples = Vec::with_capacity(if record {
-            (steps / output_every + 1) as usize
-        } else {
-            0
-        });
+        let mut recorded = 0u64;
+        let mut rejections = Rejections::new(steps);
         let report_every = (steps / 100).max(1);
         // w at the RK4 stage times of one controller step: t_k + m·hp/2.
         let grid = 0.5 * hp;
@@ -348,6 +479,10 @@ impl World {
                 T::lit(h),
             );
             let out = CommandView::new(cmd);
+            let rejected = cmd.flags.invalid_input || cmd.flags.invalid_dt;
+            if rejected {
+                rejections.add(k, t_k, &cmd.flags)?;
+            }
             if let Some(bank) = self.rotors.as_mut() {
                 bank.command(&cmd.omega_sq.map(T::to_f64));
             }
@@ -372,9 +507,10 @@ impl World {
                 saturated: cmd.flags.thrust_limited || cmd.flags.torque_limited(),
                 rotor_limited: cmd.flags.saturated_rotors != 0,
                 near_singularity: cmd.flags.near_singularity,
+                rejected,
             });
-            if record && k % output_every == 0 {
-                samples.push(Sample {
+            if S::RECORDS && k % output_every == 0 {
+                let sample = Sample {
                     t_s: t_k,
                     eta_deg: eta.map(f64::to_degrees).into(),
                     ref_deg: out.r_rad.map(f64::to_degrees).into(),
@@ -388,7 +524,10 @@ impl World {
                         .as_ref()
                         .map(|b| b.speed_rad_s())
                         .unwrap_or([0.0; 6]),
-                });
+                };
+                sink.record(&sample)
+                    .map_err(|source| SimError::Recording { t_s: t_k, source })?;
+                recorded += 1;
             }
 
             // Plant over [t_k, t_k + h].
@@ -411,10 +550,10 @@ impl World {
         }
         progress(1.0);
         let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
-        Ok(RunOutput {
-            samples,
+        Ok(RunSummary {
             metrics,
             rotors_modelled: self.rotors.is_some(),
+            recorded,
         })
     }
 
@@ -470,6 +609,46 @@ impl World {
             return Err(SimError::Diverged {
                 t_s,
                 reason: format!("body rate reached {rate:.3e} rad/s: the closed loop is unstable"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The samples the controller rejected (held its last command instead of
+/// using), against the share a run may reject.
+struct Rejections {
+    count: u64,
+    allowed: u64,
+    first: Option<(f64, &'static str)>,
+}
+
+impl Rejections {
+    fn new(steps: u64) -> Self {
+        Self {
+            count: 0,
+            allowed: (crate::metrics::MAX_REJECTED_FRACTION * steps as f64).floor() as u64,
+            first: None,
+        }
+    }
+
+    /// Notes the rejected sample `k` at `t_s`; an error once more are
+    /// rejected than allowed.
+    #[cold]
+    fn add(&mut self, k: u64, t_s: f64, flags: &hexadob_control::Flags) -> Result<(), SimError> {
+        self.count += 1;
+        let reason = if flags.invalid_dt {
+            "the step size was not positive and finite"
+        } else {
+            "a measurement or the reference (attitude, rates, hover collective u_T) was not finite"
+        };
+        let (first_t_s, reason) = *self.first.get_or_insert((t_s, reason));
+        if self.count > self.allowed {
+            return Err(SimError::InputRejected {
+                rejected: self.count,
+                steps: k + 1,
+                first_t_s,
+                reason,
             });
         }
         Ok(())

@@ -22,7 +22,7 @@
 //! writes a complete, editable file back.
 
 use crate::disturbance::DisturbanceSettings;
-use crate::error::{require_each, require_finite, require_positive, SimError};
+use crate::error::SimError;
 use crate::rotors::RotorSettings;
 use crate::sensors::SensorSettings;
 use crate::vehicle::{VehicleParams, VehicleScales};
@@ -136,7 +136,10 @@ impl ActuatorSection {
 #[serde(deny_unknown_fields)]
 pub struct UncertaintySection {
     /// s of V = diag(s)·V(true vehicle).
-    #[serde(default = "ones3")]
+    #[serde(
+        deserialize_with = "crate::toml_input::uncertainty_input_gain_scale",
+        default = "ones3"
+    )]
     pub input_gain_scale: [f64; 3],
     /// Scales of the true physical parameters.
     #[serde(default)]
@@ -181,19 +184,31 @@ pub struct ReferenceSection {
     #[serde(default)]
     pub kind: ReferenceKind,
     /// Hover attitude, or centre of the square waves, deg.
-    #[serde(default)]
+    #[serde(
+        deserialize_with = "crate::toml_input::reference_attitude_deg",
+        default
+    )]
     pub attitude_deg: [f64; 3],
     /// Square-wave amplitude per axis, deg.
-    #[serde(default = "default_amplitude_deg")]
+    #[serde(
+        deserialize_with = "crate::toml_input::reference_amplitude_deg",
+        default = "default_amplitude_deg"
+    )]
     pub amplitude_deg: [f64; 3],
     /// Square-wave period per axis, s.
-    #[serde(default = "default_period_s")]
+    #[serde(
+        deserialize_with = "crate::toml_input::reference_period_s",
+        default = "default_period_s"
+    )]
     pub period_s: [f64; 3],
     /// Square-wave time shift per axis, s.
-    #[serde(default)]
+    #[serde(deserialize_with = "crate::toml_input::reference_phase_s", default)]
     pub phase_s: [f64; 3],
     /// Prefilter time constants τ, s (eq. 47 uses 1 s).
-    #[serde(default = "ones3")]
+    #[serde(
+        deserialize_with = "crate::toml_input::reference_prefilter_time_constant_s",
+        default = "ones3"
+    )]
     pub prefilter_time_constant_s: [f64; 3],
 }
 
@@ -415,13 +430,22 @@ pub struct ControllerSection {
     #[serde(default)]
     pub kind: ControllerKind,
     /// Diagonal of Q (eq. 20), on (x1, x2, x3).
-    #[serde(default = "table2_q")]
+    #[serde(
+        deserialize_with = "crate::toml_input::controller_q_diag",
+        default = "table2_q"
+    )]
     pub q_diag: [f64; 9],
     /// Diagonal of r (eq. 20).
-    #[serde(default = "table2_r")]
+    #[serde(
+        deserialize_with = "crate::toml_input::controller_r_diag",
+        default = "table2_r"
+    )]
     pub r_diag: [f64; 3],
     /// Observer bandwidths g (eq. 29), rad/s.
-    #[serde(default = "table2_g")]
+    #[serde(
+        deserialize_with = "crate::toml_input::controller_observer_bandwidth_rad_s",
+        default = "table2_g"
+    )]
     pub observer_bandwidth_rad_s: [f64; 3],
     /// Observer discretisation (Remark 8).
     #[serde(default)]
@@ -433,7 +457,10 @@ pub struct ControllerSection {
     #[serde(default)]
     pub precision: Precision,
     /// PID baseline: triple closed-loop pole per axis, rad/s.
-    #[serde(default = "default_pid_bandwidth")]
+    #[serde(
+        deserialize_with = "crate::toml_input::controller_pid_bandwidth_rad_s",
+        default = "default_pid_bandwidth"
+    )]
     pub pid_bandwidth_rad_s: [f64; 3],
     /// Anti-windup bound on |x3|, rad·s.
     #[serde(default = "default_integral_limit")]
@@ -519,10 +546,16 @@ pub struct SimulationSection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_time_s: Option<f64>,
     /// Initial roll, pitch, yaw, deg.
-    #[serde(default)]
+    #[serde(
+        deserialize_with = "crate::toml_input::simulation_initial_attitude_deg",
+        default
+    )]
     pub initial_attitude_deg: [f64; 3],
     /// Initial body rates, deg/s.
-    #[serde(default)]
+    #[serde(
+        deserialize_with = "crate::toml_input::simulation_initial_rate_deg_s",
+        default
+    )]
     pub initial_rate_deg_s: [f64; 3],
     /// The run stops with an error when |θ| exceeds this, deg.
     #[serde(default = "default_max_abs_pitch_deg")]
@@ -573,7 +606,7 @@ impl Scenario {
     /// Parses TOML text and validates it. Unknown keys are errors.
     pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| SimError::Scenario {
-            message: e.to_string().trim_end().to_string(),
+            message: crate::toml_input::toml_error_message(text, &e),
         })?;
         scenario.validate()?;
         Ok(scenario)
@@ -586,187 +619,10 @@ impl Scenario {
         })
     }
 
-    /// Checks every section; errors name the field and the reason.
-    pub fn validate(&self) -> Result<(), SimError> {
-        self.vehicle.validate_at("vehicle")?;
-        if self.actuators.model == ActuatorModel::Rotors {
-            let rotors = self.actuators.rotor_settings();
-            rotors.validate_at("actuators")?;
-            let hover = self.vehicle.hover_rotor_speed_rad_s();
-            if !(rotors.speed_min_rad_s < hover && hover < rotors.speed_max_rad_s) {
-                return Err(SimError::invalid(
-                    "actuators.speed_max_rad_s",
-                    format!(
-                        "the rotor range [{}, {}] rad/s must contain the hover speed {hover:.1} rad/s",
-                        rotors.speed_min_rad_s, rotors.speed_max_rad_s
-                    ),
-                ));
-            }
-        }
-        require_each(
-            "uncertainty.input_gain_scale",
-            &self.uncertainty.input_gain_scale,
-            require_positive,
-        )?;
-        self.uncertainty
-            .vehicle
-            .validate_at("uncertainty.vehicle")?;
-        self.disturbance.validate_at("disturbance")?;
-        self.sensors.validate_at("sensors")?;
-        self.validate_reference()?;
-        self.validate_controller()?;
-        self.validate_simulation()
-    }
-
-    fn validate_reference(&self) -> Result<(), SimError> {
-        let r = &self.reference;
-        require_each("reference.attitude_deg", &r.attitude_deg, require_finite)?;
-        require_each(
-            "reference.prefilter_time_constant_s",
-            &r.prefilter_time_constant_s,
-            require_positive,
-        )?;
-        if r.kind == ReferenceKind::Square {
-            require_each("reference.amplitude_deg", &r.amplitude_deg, require_finite)?;
-            require_each("reference.period_s", &r.period_s, require_positive)?;
-            require_each("reference.phase_s", &r.phase_s, require_finite)?;
-        }
-        let pitch = r.max_abs_pitch_deg();
-        let guard = self
-            .simulation
-            .max_abs_pitch_deg
-            .min(self.controller.pitch_guard_deg);
-        if pitch >= guard {
-            let field = if r.kind == ReferenceKind::Square && r.amplitude_deg[1] != 0.0 {
-                "reference.amplitude_deg[1]"
-            } else {
-                "reference.attitude_deg[1]"
-            };
-            return Err(SimError::invalid(
-                field,
-                format!(
-                    "asks for a pitch of {pitch} deg, at or beyond the {guard} deg limit of the \
-                     Euler-angle error model (Assumption 2: |theta| < 90 deg)"
-                ),
-            ));
-        }
-        Ok(())
-    }
-
-    fn validate_controller(&self) -> Result<(), SimError> {
-        let c = &self.controller;
-        for (i, q) in c.q_diag.iter().enumerate() {
-            if !(q.is_finite() && *q >= 0.0) {
-                return Err(SimError::invalid(
-                    format!("controller.q_diag[{i}]"),
-                    format!(
-                        "must be finite and non-negative (Q is positive semi-definite), got {q}"
-                    ),
-                ));
-            }
-        }
-        for (i, r) in c.r_diag.iter().enumerate() {
-            if !(r.is_finite() && *r > 0.0) {
-                return Err(SimError::invalid(
-                    format!("controller.r_diag[{i}]"),
-                    format!("must be positive and finite (r is positive definite), got {r}"),
-                ));
-            }
-        }
-        require_each(
-            "controller.observer_bandwidth_rad_s",
-            &c.observer_bandwidth_rad_s,
-            require_positive,
-        )?;
-        require_positive("controller.rate_hz", c.rate_hz)?;
-        require_each(
-            "controller.pid_bandwidth_rad_s",
-            &c.pid_bandwidth_rad_s,
-            require_positive,
-        )?;
-        require_positive("controller.integral_limit_rad_s", c.integral_limit_rad_s)?;
-        if !(c.pitch_guard_deg > 0.0 && c.pitch_guard_deg < 90.0) {
-            return Err(SimError::invalid(
-                "controller.pitch_guard_deg",
-                format!(
-                    "must lie strictly between 0 and 90, got {}",
-                    c.pitch_guard_deg
-                ),
-            ));
-        }
-        Ok(())
-    }
-
-    fn validate_simulation(&self) -> Result<(), SimError> {
-        let s = &self.simulation;
-        require_positive("simulation.duration_s", s.duration_s)?;
-        let steps = s.duration_s * self.controller.rate_hz;
-        if steps < 1.0 {
-            return Err(SimError::invalid(
-                "simulation.duration_s",
-                format!(
-                    "must last at least one controller period (1/{} s), got {} s",
-                    self.controller.rate_hz, s.duration_s
-                ),
-            ));
-        }
-        if steps > MAX_CONTROL_STEPS {
-            return Err(SimError::invalid(
-                "simulation.duration_s",
-                format!(
-                    "asks for {steps:.0} controller steps, more than the {MAX_CONTROL_STEPS:.0} allowed"
-                ),
-            ));
-        }
-        if s.plant_steps_per_control == 0 || s.plant_steps_per_control > 1000 {
-            return Err(SimError::invalid(
-                "simulation.plant_steps_per_control",
-                format!(
-                    "must be between 1 and 1000, got {}",
-                    s.plant_steps_per_control
-                ),
-            ));
-        }
-        if s.output_every == 0 {
-            return Err(SimError::invalid(
-                "simulation.output_every",
-                "must be at least 1, got 0",
-            ));
-        }
-        if let Some(t) = s.settle_time_s {
-            if !(t.is_finite() && (0.0..s.duration_s).contains(&t)) {
-                return Err(SimError::invalid(
-                    "simulation.settle_time_s",
-                    format!("must lie in [0, duration_s = {}), got {t}", s.duration_s),
-                ));
-            }
-        }
-        require_each(
-            "simulation.initial_attitude_deg",
-            &s.initial_attitude_deg,
-            require_finite,
-        )?;
-        require_each(
-            "simulation.initial_rate_deg_s",
-            &s.initial_rate_deg_s,
-            require_finite,
-        )?;
-        if !(s.max_abs_pitch_deg > 0.0 && s.max_abs_pitch_deg <= 90.0) {
-            return Err(SimError::invalid(
-                "simulation.max_abs_pitch_deg",
-                format!("must lie in (0, 90], got {}", s.max_abs_pitch_deg),
-            ));
-        }
-        if s.initial_attitude_deg[1].abs() >= s.max_abs_pitch_deg {
-            return Err(SimError::invalid(
-                "simulation.initial_attitude_deg[1]",
-                format!(
-                    "initial pitch {} deg is at or beyond max_abs_pitch_deg = {}",
-                    s.initial_attitude_deg[1], s.max_abs_pitch_deg
-                ),
-            ));
-        }
-        Ok(())
+    /// The time up to which the disturbance is precomputed: the duration and two
+    /// controller periods (the last step's RK4 stages reach past the end), s.
+    pub fn horizon_s(&self) -> f64 {
+        self.simulation.duration_s + 2.0 * (1.0 / self.controller.rate_hz)
     }
 }
 

@@ -36,10 +36,13 @@ pub const MAX_DELAY_SAMPLES: u32 = 100_000;
 #[serde(deny_unknown_fields, default)]
 pub struct SensorSettings {
     /// Standard deviation of the white gyro noise per body axis, rad/s.
+    #[serde(deserialize_with = "crate::toml_input::sensors_gyro_noise_std_rad_s")]
     pub gyro_noise_std_rad_s: [f64; 3],
     /// Constant gyro bias per body axis, rad/s.
+    #[serde(deserialize_with = "crate::toml_input::sensors_gyro_bias_rad_s")]
     pub gyro_bias_rad_s: [f64; 3],
     /// Standard deviation of the white noise on (φ, θ, ψ), rad.
+    #[serde(deserialize_with = "crate::toml_input::sensors_attitude_noise_std_rad")]
     pub attitude_noise_std_rad: [f64; 3],
     /// Delay of both measurements, in whole controller samples (≤ 100 000).
     pub delay_samples: u32,

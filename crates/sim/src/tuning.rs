@@ -86,6 +86,7 @@ use crate::scenario::{ControllerKind, Scenario};
 use crate::vehicle::VehicleParams;
 use hexadob_control::mixer::effectiveness;
 use hexadob_control::RotorGeometry;
+use hexadob_design::error::Num;
 use nalgebra::{Complex, Matrix3, SMatrix};
 
 /// The acceptable signal sizes and the rotor range that define the tuned LQR
@@ -147,20 +148,24 @@ impl BrysonSpec {
         if !(lo.is_finite() && lo >= 0.0) {
             return Err(SimError::invalid(
                 "bryson.rotor_speed_min_rad_s",
-                format!("must be non-negative and finite, got {lo}"),
+                format!("must be non-negative and finite, got {}", Num(lo)),
             ));
         }
         if !(hi.is_finite() && hi > lo) {
             return Err(SimError::invalid(
                 "bryson.rotor_speed_max_rad_s",
-                format!("must be finite and greater than rotor_speed_min_rad_s = {lo}, got {hi}"),
+                format!(
+                    "must be finite and greater than rotor_speed_min_rad_s = {}, got {}",
+                    Num(lo),
+                    Num(hi)
+                ),
             ));
         }
         let f = self.authority_fraction;
         if !(f.is_finite() && f > 0.0 && f <= 1.0) {
             return Err(SimError::invalid(
                 "bryson.authority_fraction",
-                format!("must lie in (0, 1], got {f}"),
+                format!("must lie in (0, 1], got {}", Num(f)),
             ));
         }
         Ok(())
@@ -176,8 +181,10 @@ impl BrysonSpec {
             return Err(SimError::invalid(
                 "bryson.rotor_speed_max_rad_s",
                 format!(
-                    "the rotor range [{}, {}] rad/s must contain the hover speed {hover:.1} rad/s",
-                    self.rotor_speed_min_rad_s, self.rotor_speed_max_rad_s
+                    "the rotor range [{}, {}] rad/s must contain the hover speed {} rad/s",
+                    Num(self.rotor_speed_min_rad_s),
+                    Num(self.rotor_speed_max_rad_s),
+                    Num(hover)
                 ),
             ));
         }
@@ -274,8 +281,19 @@ pub fn axis_closed_loop_poles(
         0.0,
         0.0,
     );
-    let eig = a.complex_eigenvalues();
-    Ok([eig[0], eig[1], eig[2]])
+    // Bounded QR (nalgebra's complex_eigenvalues iterates without limit).
+    let eig = hexadob_design::linalg::eigenvalues(
+        &nalgebra::DMatrix::from_column_slice(3, 3, a.as_slice()),
+        "the axis closed loop",
+    )
+    .map_err(|source| SimError::Design { source })?;
+    match eig.as_slice() {
+        [a, b, c] => Ok([*a, *b, *c]),
+        _ => Err(SimError::invalid(
+            "controller",
+            "the axis closed loop has no three eigenvalues",
+        )),
+    }
 }
 
 /// Which observer bandwidths a sweep moves.
@@ -351,9 +369,10 @@ impl GGrid {
                 return Err(SimError::invalid(
                     format!("grid[{i}]"),
                     format!(
-                        "must be greater than grid[{}] = {}, got {g}",
+                        "must be greater than grid[{}] = {}, got {}",
                         i - 1,
-                        v[i - 1]
+                        Num(v[i - 1]),
+                        Num(*g)
                     ),
                 ));
             }
@@ -582,7 +601,7 @@ pub fn remark10_sweep_with(
             "stop.min_relative_improvement",
             format!(
                 "must be non-negative and finite, got {}",
-                stop.min_relative_improvement
+                Num(stop.min_relative_improvement)
             ),
         ));
     }
@@ -591,7 +610,7 @@ pub fn remark10_sweep_with(
             "stop.max_limit_fraction",
             format!(
                 "must be non-negative and finite, got {}",
-                stop.max_limit_fraction
+                Num(stop.max_limit_fraction)
             ),
         ));
     }

@@ -46,6 +46,7 @@ pub struct VehicleParams {
     /// Reaction-torque coefficient k of eq. 6, N·m per (rad/s)² (Table 1: 4.4212e-10).
     pub torque_coeff_nm_s2: f64,
     /// Principal moments of inertia (J_xx, J_yy, J_zz), kg·m² (Table 1: 0.0358, 0.0357, 0.0728).
+    #[serde(deserialize_with = "crate::toml_input::vehicle_inertia_kg_m2")]
     pub inertia_kg_m2: [f64; 3],
 }
 
@@ -198,6 +199,7 @@ pub struct VehicleScales {
     /// Factor on `torque_coeff_nm_s2` (default 1.0).
     pub torque_coeff: f64,
     /// Factors on `inertia_kg_m2`, per axis (default [1.0, 1.0, 1.0]).
+    #[serde(deserialize_with = "crate::toml_input::uncertainty_vehicle_inertia")]
     pub inertia: [f64; 3],
 }
 

@@ -111,7 +111,7 @@ fn series_interpolates_linearly_and_holds_its_ends() {
             vec![[0.0; 3], [0.0, f64::NAN, 0.0]]
         ))
         .as_deref(),
-        Some("series.value[1][1] must be finite, got NaN")
+        Some("series.value[1][1] must be finite, got not a number")
     );
     assert!(TimeSeries::new(vec![], vec![]).is_err());
     assert!(TimeSeries::new(vec![0.0], vec![]).is_err());
@@ -146,11 +146,11 @@ fn csv_errors_name_the_line_and_the_reason() {
     assert_eq!((line, reason.contains("0.4")), (5, true), "{reason}");
     let (line, reason) = csv_error(&format!("{h}0,0,0,0\n1,nan,0,0\n"));
     assert_eq!(line, 3);
-    assert_eq!(reason, "w_phi must be finite, got NaN");
+    assert_eq!(reason, "w_phi must be finite, got not a number");
     let (line, reason) = csv_error(&format!("{h}0,0,0,inf\n"));
     assert_eq!(
         (line, reason.as_str()),
-        (2, "w_psi must be finite, got inf")
+        (2, "w_psi must be finite, got infinity")
     );
     let (line, reason) = csv_error(&format!("{h}0,0,0,0\n1,0,0\n"));
     assert_eq!((line, reason.as_str()), (3, "expected 4 columns, got 3"));
@@ -359,7 +359,7 @@ fn validation_names_the_component_and_field() {
     s.sine[0].frequency_rad_s[2] = f64::INFINITY;
     assert_eq!(
         msg(&s).as_deref(),
-        Some("disturbance.sine[0].frequency_rad_s[2] must be finite, got inf")
+        Some("disturbance.sine[0].frequency_rad_s[2] must be finite, got infinity")
     );
     let s = DisturbanceSettings {
         gust: vec![GustSpec {

@@ -147,7 +147,7 @@ fn validation_errors_name_the_field_and_the_reason() {
         v.validate(),
         Err(SimError::InvalidParameter {
             field: "vehicle.mass_kg".into(),
-            reason: "must be positive and finite, got NaN".into()
+            reason: "must be positive and finite, got not a number".into()
         })
     );
     let mut v = VehicleParams::table1();
