@@ -19,6 +19,7 @@ mod report;
 mod reproduce_report;
 mod run_figures;
 mod scenario_source;
+mod trace_buffer;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

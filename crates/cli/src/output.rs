@@ -1,16 +1,25 @@
 //! The files of a run: `timeseries.csv`, `metrics.json`, `scenario.toml` and
 //! the figures of [`crate::run_figures`].
 //!
+//! The time series is streamed: [`RunRecorder`] is the run's sample sink and
+//! writes each recorded sample as a CSV row as the simulation makes it (a csv
+//! writer over a buffered file in the output folder being built), so memory
+//! stays flat in the run's length; it also keeps the bounded
+//! [`TraceBuffer`] the figures are drawn from.
+//!
 //! Floats are written with Rust's shortest round-trip formatting, so reading
 //! the CSV back gives the recorded values bit for bit.
 
 use crate::exit::bad_input;
 use crate::figures::write_figure;
 use crate::run_figures::run_figures;
+use crate::trace_buffer::TraceBuffer;
 use anyhow::Context as _;
-use hexadob_sim::run::{ROTOR_COLUMNS, TIMESERIES_COLUMNS};
-use hexadob_sim::{Metrics, RunOutput, Sample, Scenario};
+use hexadob_sim::run::{SampleSink, SinkError, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
+use hexadob_sim::{Metrics, Sample, Scenario};
 use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// The header of `timeseries.csv`: [`TIMESERIES_COLUMNS`], then
@@ -23,33 +32,115 @@ pub fn timeseries_header(rotors_modelled: bool) -> Vec<&'static str> {
     header
 }
 
-/// The samples as CSV text with [`timeseries_header`], one row per sample.
-pub fn timeseries_csv(samples: &[Sample], rotors_modelled: bool) -> anyhow::Result<Vec<u8>> {
-    let header = timeseries_header(rotors_modelled);
-    let mut writer = csv::Writer::from_writer(Vec::with_capacity(
-        samples.len().saturating_mul(header.len() * 12),
-    ));
-    writer.write_record(&header)?;
-    let mut fields: Vec<String> = vec![String::new(); header.len()];
-    for sample in samples {
-        let rotors: &[f64] = if rotors_modelled {
+/// Writes samples as rows of `timeseries.csv` to `W`.
+struct CsvRows<W: Write> {
+    writer: csv::Writer<W>,
+    fields: Vec<String>,
+    rotors_modelled: bool,
+}
+
+impl<W: Write> CsvRows<W> {
+    /// A writer that has written the header.
+    fn new(out: W, rotors_modelled: bool) -> csv::Result<Self> {
+        let header = timeseries_header(rotors_modelled);
+        let mut writer = csv::Writer::from_writer(out);
+        writer.write_record(&header)?;
+        Ok(CsvRows {
+            writer,
+            fields: vec![String::new(); header.len()],
+            rotors_modelled,
+        })
+    }
+
+    fn row(&mut self, sample: &Sample) -> csv::Result<()> {
+        let rotors: &[f64] = if self.rotors_modelled {
             &sample.rotor_speed_rad_s
         } else {
             &[]
         };
-        for (field, value) in fields
+        for (field, value) in self
+            .fields
             .iter_mut()
             .zip(sample.leading_values().iter().chain(rotors))
         {
             field.clear();
             // Debug formatting of f64 is the shortest text that round-trips.
-            write!(field, "{value:?}")?;
+            let _ = write!(field, "{value:?}");
         }
-        writer.write_record(&fields)?;
+        self.writer.write_record(&self.fields)
     }
-    writer
+}
+
+/// The samples as CSV text with [`timeseries_header`], one row per sample
+/// (what [`RunRecorder`] writes to the file, for tests).
+#[cfg(test)]
+pub fn timeseries_csv(samples: &[Sample], rotors_modelled: bool) -> anyhow::Result<Vec<u8>> {
+    let mut rows = CsvRows::new(Vec::new(), rotors_modelled)?;
+    for sample in samples {
+        rows.row(sample)?;
+    }
+    rows.writer
         .into_inner()
         .map_err(|e| anyhow::anyhow!("cannot encode CSV: {}", e.error()))
+}
+
+/// The sample sink of a recorded run: each sample becomes a row of
+/// `timeseries.csv` at once, and goes to the figures' [`TraceBuffer`] and to
+/// an optional observer (the reproduce report's running comparisons).
+pub struct RunRecorder<'a> {
+    path: PathBuf,
+    rows: CsvRows<BufWriter<File>>,
+    figures: TraceBuffer,
+    observer: Option<Observer<'a>>,
+}
+
+/// What else sees each recorded sample.
+type Observer<'a> = Box<dyn FnMut(&Sample) + 'a>;
+
+impl<'a> RunRecorder<'a> {
+    /// Creates `path` (which must not exist) and writes the header.
+    pub fn create(path: &Path, rotors_modelled: bool) -> anyhow::Result<Self> {
+        let file =
+            File::create_new(path).with_context(|| format!("cannot create {}", path.display()))?;
+        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(RunRecorder {
+            path: path.to_path_buf(),
+            rows,
+            figures: TraceBuffer::new(),
+            observer: None,
+        })
+    }
+
+    /// Also hands every sample to `observer`.
+    pub fn with_observer(mut self, observer: impl FnMut(&Sample) + 'a) -> Self {
+        self.observer = Some(Box::new(observer));
+        self
+    }
+
+    /// Flushes the file; returns its path and the figures' samples.
+    pub fn finish(self) -> anyhow::Result<(PathBuf, TraceBuffer)> {
+        let path = self.path;
+        let file = self
+            .rows
+            .writer
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
+        file.into_inner()
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
+        Ok((path, self.figures))
+    }
+}
+
+impl SampleSink for RunRecorder<'_> {
+    fn record(&mut self, sample: &Sample) -> Result<(), SinkError> {
+        self.rows.row(sample).map_err(SinkError::new)?;
+        self.figures.push(sample);
+        if let Some(observer) = self.observer.as_mut() {
+            observer(sample);
+        }
+        Ok(())
+    }
 }
 
 /// The metrics as pretty-printed JSON, with a final newline.
@@ -64,28 +155,24 @@ fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<PathBuf> {
     Ok(path.to_path_buf())
 }
 
-/// Writes the standard files of a run into the existing directory `dir`:
-/// `timeseries.csv`, `metrics.json`, `scenario.toml` (the scenario as run)
-/// and `attitude`, `errors`, `inputs`, `disturbance` (+ `rotors`) as SVG and
-/// PNG, figures titled `title`. Returns the paths written.
+/// Writes the files of a run besides its streamed `timeseries.csv` into the
+/// existing directory `dir`: `metrics.json`, `scenario.toml` (the scenario as
+/// run) and `attitude`, `errors`, `inputs`, `disturbance` (+ `rotors`) as SVG
+/// and PNG, figures titled `title` drawn from `figures`. Returns the paths
+/// written.
 ///
 /// Files are written in place: call it on a directory being built by
 /// `atomic::write_dir_atomic` for all-or-nothing output.
 pub fn write_run_files(
     dir: &Path,
     scenario: &Scenario,
-    output: &RunOutput,
+    metrics: &Metrics,
+    figures: &TraceBuffer,
+    rotors_modelled: bool,
     title: &str,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let mut written = vec![
-        write(
-            &dir.join("timeseries.csv"),
-            &timeseries_csv(&output.samples, output.rotors_modelled)?,
-        )?,
-        write(
-            &dir.join("metrics.json"),
-            metrics_json(&output.metrics)?.as_bytes(),
-        )?,
+        write(&dir.join("metrics.json"), metrics_json(metrics)?.as_bytes())?,
         write(
             &dir.join("scenario.toml"),
             scenario
@@ -94,7 +181,7 @@ pub fn write_run_files(
                 .as_bytes(),
         )?,
     ];
-    for (stem, figure) in run_figures(output, title, scenario.disturbance.entry) {
+    for (stem, figure) in run_figures(figures, rotors_modelled, title, scenario.disturbance.entry) {
         written.extend(write_figure(&figure, &dir.join(stem))?);
     }
     Ok(written)
@@ -135,6 +222,33 @@ mod tests {
             if rotors {
                 assert_eq!(rows[0][22..], samples[0].rotor_speed_rad_s);
             }
+        }
+    }
+
+    #[test]
+    fn the_recorder_streams_the_same_bytes_and_keeps_the_figures_samples() {
+        let dir = tempfile::tempdir().unwrap();
+        let samples: Vec<Sample> = (0..5000).map(|k| sample(f64::from(k) * 1e-3)).collect();
+        for rotors in [false, true] {
+            let path = dir.path().join(format!("ts-{rotors}.csv"));
+            let mut seen = 0;
+            let mut recorder = RunRecorder::create(&path, rotors)
+                .unwrap()
+                .with_observer(|_| seen += 1);
+            for s in &samples {
+                recorder.record(s).unwrap();
+            }
+            let (written, figures) = recorder.finish().unwrap();
+            assert_eq!(written, path);
+            assert_eq!(
+                std::fs::read(&path).unwrap(),
+                timeseries_csv(&samples, rotors).unwrap()
+            );
+            assert_eq!(seen, samples.len());
+            let (t, _) = figures.trace(crate::trace_buffer::Channel::Err(1));
+            assert_eq!(t.len(), samples.len());
+            // An existing file is never overwritten.
+            assert!(RunRecorder::create(&path, rotors).is_err());
         }
     }
 

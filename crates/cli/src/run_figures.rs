@@ -1,4 +1,5 @@
-//! Paper-style figures of one recorded run: recorded samples in, [`Figure`]s
+//! Paper-style figures of one recorded run: its [`TraceBuffer`] in (every
+//! recorded sample, or min/max-preserving buckets of a long run), [`Figure`]s
 //! out (writing them is the caller's business, with `figures::write_figure`).
 //!
 //! | function | shows | paper |
@@ -12,7 +13,8 @@
 //! [`run_figures`] gives the whole set with the file stems `simulate` uses.
 
 use crate::figures::{Color, Figure, LineStyle, Panel, Series};
-use hexadob_sim::{Entry, RunOutput, Sample};
+use crate::trace_buffer::{Channel, TraceBuffer};
+use hexadob_sim::Entry;
 
 /// Symbol and name of each axis, in the order φ, θ, ψ.
 const AXES: [(&str, &str); 3] = [("φ", "roll"), ("θ", "pitch"), ("ψ", "yaw")];
@@ -20,12 +22,15 @@ const AXES: [(&str, &str); 3] = [("φ", "roll"), ("θ", "pitch"), ("ψ", "yaw")]
 /// The x axis label of every panel.
 const TIME_LABEL: &str = "time [s]";
 
-fn times(samples: &[Sample]) -> Vec<f64> {
-    samples.iter().map(|s| s.t_s).collect()
-}
-
-fn column(samples: &[Sample], value: impl Fn(&Sample) -> f64) -> Vec<f64> {
-    samples.iter().map(value).collect()
+/// A series of one trace of `samples`.
+fn series(
+    samples: &TraceBuffer,
+    name: impl Into<String>,
+    channel: Channel,
+    style: LineStyle,
+) -> Series {
+    let (t, y) = samples.trace(channel);
+    Series::new(name, t, y, style)
 }
 
 /// One panel per axis, built by `panel(axis index, symbol, name)`.
@@ -39,56 +44,53 @@ fn three_axes(title: String, mut panel: impl FnMut(usize, &str, &str) -> Panel) 
 }
 
 /// Attitude φ, θ, ψ (solid blue) and reference (red dashed), in degrees.
-pub fn attitude_figure(samples: &[Sample], title: &str) -> Figure {
-    let t = times(samples);
+pub fn attitude_figure(samples: &TraceBuffer, title: &str) -> Figure {
     three_axes(format!("{title}: attitude"), |i, sym, name| {
         Panel::new(format!("{name} {sym}"), TIME_LABEL, format!("{sym} [deg]"))
-            .with_series(Series::new(
+            .with_series(series(
+                samples,
                 "attitude",
-                t.clone(),
-                column(samples, |s| s.eta_deg[i]),
+                Channel::Eta(i),
                 LineStyle::solid(Color::Blue),
             ))
-            .with_series(Series::new(
+            .with_series(series(
+                samples,
                 "reference",
-                t.clone(),
-                column(samples, |s| s.ref_deg[i]),
+                Channel::Ref(i),
                 LineStyle::dashed(Color::Red),
             ))
     })
 }
 
 /// Tracking errors η − r per axis, in degrees.
-pub fn errors_figure(samples: &[Sample], title: &str) -> Figure {
-    let t = times(samples);
+pub fn errors_figure(samples: &TraceBuffer, title: &str) -> Figure {
     three_axes(format!("{title}: tracking errors"), |i, sym, name| {
         Panel::new(
             format!("{name} error"),
             TIME_LABEL,
             format!("{sym} − {sym}_ref [deg]"),
         )
-        .with_series(Series::new(
+        .with_series(series(
+            samples,
             "tracking error",
-            t.clone(),
-            column(samples, |s| s.err_deg[i]),
+            Channel::Err(i),
             LineStyle::solid(Color::Blue),
         ))
     })
 }
 
 /// Control inputs u = u_LQR + u_dist (eq. 18) per axis, in rad²/s².
-pub fn inputs_figure(samples: &[Sample], title: &str) -> Figure {
-    let t = times(samples);
+pub fn inputs_figure(samples: &TraceBuffer, title: &str) -> Figure {
     three_axes(format!("{title}: control inputs"), |i, sym, name| {
         Panel::new(
             format!("{name} input u_{sym}"),
             TIME_LABEL,
             format!("u_{sym} [rad²/s²]"),
         )
-        .with_series(Series::new(
+        .with_series(series(
+            samples,
             format!("u_{sym}"),
-            t.clone(),
-            column(samples, |s| s.u[i]),
+            Channel::U(i),
             LineStyle::solid(Color::Blue),
         ))
     })
@@ -98,31 +100,30 @@ pub fn inputs_figure(samples: &[Sample], title: &str) -> Figure {
 /// disturbance Δ of eq. 26 (wide grey, underneath) and, when w enters at the
 /// input (same units as u), the external disturbance w (red dashed). A
 /// torque-entry w is in N·m and is left out.
-pub fn disturbance_figure(samples: &[Sample], title: &str, entry: Entry) -> Figure {
-    let t = times(samples);
+pub fn disturbance_figure(samples: &TraceBuffer, title: &str, entry: Entry) -> Figure {
     three_axes(format!("{title}: disturbance estimate"), |i, sym, name| {
         let mut panel = Panel::new(
             format!("{name} disturbance"),
             TIME_LABEL,
             format!("Δ_{sym} [rad²/s²]"),
         )
-        .with_series(Series::new(
+        .with_series(series(
+            samples,
             "true Δ (eq. 26)",
-            t.clone(),
-            column(samples, |s| s.delta[i]),
+            Channel::Delta(i),
             LineStyle::solid(Color::Gray).with_width(4),
         ))
-        .with_series(Series::new(
+        .with_series(series(
+            samples,
             "estimate Δ̂",
-            t.clone(),
-            column(samples, |s| s.delta_hat[i]),
+            Channel::DeltaHat(i),
             LineStyle::solid(Color::Blue),
         ));
         if entry == Entry::Input {
-            panel = panel.with_series(Series::new(
+            panel = panel.with_series(series(
+                samples,
                 "external w",
-                t.clone(),
-                column(samples, |s| s.w[i]),
+                Channel::W(i),
                 LineStyle::dashed(Color::Red),
             ));
         }
@@ -131,15 +132,14 @@ pub fn disturbance_figure(samples: &[Sample], title: &str, entry: Entry) -> Figu
 }
 
 /// The six rotor speeds in one panel, rad/s.
-pub fn rotors_figure(samples: &[Sample], title: &str) -> Figure {
-    let t = times(samples);
+pub fn rotors_figure(samples: &TraceBuffer, title: &str) -> Figure {
     let panel = (0..6).fold(
         Panel::new("rotor speeds", TIME_LABEL, "ω [rad/s]"),
         |panel, r| {
-            panel.with_series(Series::new(
+            panel.with_series(series(
+                samples,
                 format!("ω{}", r + 1),
-                t.clone(),
-                column(samples, |s| s.rotor_speed_rad_s[r]),
+                Channel::Rotor(r),
                 LineStyle::solid(Color::cycle(r)),
             ))
         },
@@ -149,15 +149,19 @@ pub fn rotors_figure(samples: &[Sample], title: &str) -> Figure {
 
 /// Every figure of a run with its file stem: `attitude`, `errors`, `inputs`,
 /// `disturbance`, and `rotors` when rotors are modelled.
-pub fn run_figures(output: &RunOutput, title: &str, entry: Entry) -> Vec<(&'static str, Figure)> {
-    let s = &output.samples;
+pub fn run_figures(
+    s: &TraceBuffer,
+    rotors_modelled: bool,
+    title: &str,
+    entry: Entry,
+) -> Vec<(&'static str, Figure)> {
     let mut figures = vec![
         ("attitude", attitude_figure(s, title)),
         ("errors", errors_figure(s, title)),
         ("inputs", inputs_figure(s, title)),
         ("disturbance", disturbance_figure(s, title, entry)),
     ];
-    if output.rotors_modelled {
+    if rotors_modelled {
         figures.push(("rotors", rotors_figure(s, title)));
     }
     figures
@@ -166,8 +170,13 @@ pub fn run_figures(output: &RunOutput, title: &str, entry: Entry) -> Vec<(&'stat
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexadob_sim::Sample;
 
-    fn samples() -> Vec<Sample> {
+    fn samples() -> TraceBuffer {
+        TraceBuffer::of(&raw_samples())
+    }
+
+    fn raw_samples() -> Vec<Sample> {
         (0..50)
             .map(|k| {
                 let t = f64::from(k) * 0.01;

@@ -93,7 +93,11 @@ fn finish(
 /// (empty: the current directory; absolute paths stay as they are).
 /// Errors name the scenario (`origin`), the entry, the file and, for bad
 /// data, the line.
+/// The series' tables and the gusts' together must fit the budget of
+/// [`hexadob_sim::disturbance::MAX_TABLE_BYTES`]: checked after each file, so
+/// that loading stops at the first one beyond it.
 fn load_series(scenario: &Scenario, base: &Path, origin: &str) -> anyhow::Result<Vec<TimeSeries>> {
+    let mut table_bytes = 0u64;
     scenario
         .disturbance
         .series
@@ -107,12 +111,23 @@ fn load_series(scenario: &Scenario, base: &Path, origin: &str) -> anyhow::Result
                     path.display()
                 ))
             })?;
-            TimeSeries::from_csv_str(&text).map_err(|e| {
+            let series = TimeSeries::from_csv_str(&text).map_err(|e| {
                 bad_input(format!(
                     "{origin}: disturbance.series[{i}].file: {}: {e}",
                     path.display()
                 ))
-            })
+            })?;
+            table_bytes += series.table_bytes();
+            scenario
+                .disturbance
+                .check_table_budget(scenario.horizon_s(), table_bytes)
+                .map_err(|e| {
+                    bad_input(format!(
+                        "{origin}: with disturbance.series[{i}] ({}): {e}",
+                        path.display()
+                    ))
+                })?;
+            Ok(series)
         })
         .collect()
 }
@@ -124,11 +139,18 @@ impl LoadedScenario {
     }
 }
 
-/// A simulator error as a CLI error prefixed with `origin`: a divergence is
-/// a failed run (exit 1), anything else is a problem with the input (exit 2).
+/// A simulator error as a CLI error prefixed with `origin`: a divergence, a
+/// run whose samples the controller rejected, or a failure to record the
+/// samples is a failed run (exit 1), anything else is a problem with the
+/// input (exit 2).
 pub fn sim_error(e: SimError, origin: &str) -> anyhow::Error {
     match e {
-        SimError::Diverged { .. } => anyhow::anyhow!("{origin}: {e}"),
+        SimError::Diverged { .. } | SimError::InputRejected { .. } => {
+            anyhow::anyhow!("{origin}: {e}")
+        }
+        SimError::Recording { ref source, .. } => {
+            anyhow::anyhow!("{origin}: {e}: {}", source.inner())
+        }
         other => bad_input(format!("{origin}: {other}")),
     }
 }

@@ -75,7 +75,11 @@ fn json_design_is_consistent_with_eq23_and_eq24() {
         let p = nalgebra::Complex::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
         assert!(p.re < 0.0);
         let m = a_h - SMatrix::<nalgebra::Complex<f64>, 9, 9>::identity() * p;
-        let smin = m.singular_values().min();
+        // Bounded SVD (nalgebra's `singular_values` iterates without limit).
+        let smin = nalgebra::SVD::try_new(m, false, false, f64::EPSILON, 10_000)
+            .expect("the SVD converges")
+            .singular_values
+            .min();
         assert!(
             smin < 1e-6 * p.norm().max(1e-3),
             "pole {p}: smallest singular value {smin}"

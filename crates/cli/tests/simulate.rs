@@ -321,7 +321,10 @@ fn bad_scenarios_exit_2_naming_the_field_and_leave_nothing() {
             "[vehicle]\ninertia_kg_m2 = [-0.0358, 0.0357, 0.0728]\n",
             &["vehicle.inertia_kg_m2[0]", "-0.0358"],
         ),
-        ("[vehicle]\nmass_kg = nan\n", &["vehicle.mass_kg", "NaN"]),
+        (
+            "[vehicle]\nmass_kg = nan\n",
+            &["vehicle.mass_kg", "not a number"],
+        ),
         (
             "[simulation]\nduration_s = 0.0\n",
             &["simulation.duration_s"],

@@ -110,9 +110,9 @@ pub(crate) fn symmetric(name: &'static str, m: &DMatrix<f64>, tol: f64) -> Resul
     }
 }
 
-/// (M + Mᵀ)/2.
+/// (M + Mᵀ)/2, as M/2 + Mᵀ/2 (the same rounding, and no overflow near the top of the range).
 pub(crate) fn symmetrised(m: &DMatrix<f64>) -> DMatrix<f64> {
-    (m + m.transpose()) * 0.5
+    m * 0.5 + m.transpose() * 0.5
 }
 
 /// Smallest and largest eigenvalue of the symmetric matrix `m` (for messages), computed on

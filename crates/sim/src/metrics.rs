@@ -84,7 +84,8 @@ pub struct Metrics {
     pub rejected_steps: u64,
     /// Controller steps run.
     pub steps: u64,
-    /// Wall-clock time of the closed loop, s.
+    /// Wall-clock time of the closed loop, s (with recording, including the sample sink's
+    /// time: `simulate` and `reproduce` write the time series as the loop runs).
     pub wall_time_s: f64,
 }
 

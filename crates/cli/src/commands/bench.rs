@@ -4,6 +4,7 @@
 use crate::report::{print, sig4};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use clap::Args;
+use hexadob_sim::NoRecording;
 use serde::Serialize;
 
 /// Arguments of `hexadob bench`.
@@ -17,7 +18,7 @@ pub struct BenchArgs {
     pub json: bool,
     /// Runs to time; the fastest counts (on a shared machine the fastest of
     /// many runs is the stable figure).
-    #[arg(long, value_name = "N", default_value_t = 10,
+    #[arg(long, value_name = "N", default_value_t = 10, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeat: u32,
 }
@@ -43,7 +44,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         // Building the simulation (controller design) is not timed.
         let mut sim = loaded.simulation()?;
         let out = sim
-            .run(false, |_| {})
+            .run_with(&mut NoRecording, |_| {})
             .map_err(|e| sim_error(e, &loaded.origin))?;
         let m = out.metrics;
         if best.is_none_or(|(_, wall)| m.wall_time_s < wall) {

@@ -6,9 +6,11 @@ use crate::exit::bad_input;
 use crate::presets;
 use crate::report::print;
 use clap::Args;
+use hexadob_design::error::fmt_num;
 use hexadob_design::lqr::{design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
 use hexadob_design::robustness::{delta_g, L1Settings};
+use hexadob_design::DesignError;
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::Scenario;
 use nalgebra::{SMatrix, Vector3};
@@ -82,8 +84,14 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
     .map_err(|e| bad_input(format!("{origin}: {e}")))?;
     let g = Vector3::from(c.observer_bandwidth_rad_s);
     let a_h = lqr.closed_loop_matrix();
-    let dg = delta_g(&a_h, &lqr.b, &g, &L1Settings::default())
-        .map_err(|e| anyhow::anyhow!("{origin}: delta_G: {e}"))?;
+    let dg = delta_g(&a_h, &lqr.b, &g, &L1Settings::default()).map_err(|e| match e {
+        // Bandwidths δ_G cannot be computed for are the scenario's.
+        DesignError::TooStiff { .. } | DesignError::InvalidParameter { .. } => bad_input(format!(
+            "{origin}: delta_G for controller.observer_bandwidth_rad_s = [{}]: {e}",
+            c.observer_bandwidth_rad_s.map(fmt_num).join(", ")
+        )),
+        _ => anyhow::anyhow!("{origin}: delta_G: {e}"),
+    })?;
     let poles: Vec<[f64; 2]> = lqr.closed_loop_poles.iter().map(|p| [p.re, p.im]).collect();
 
     if args.json {
@@ -99,6 +107,7 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
             "delta_g": dg.value,
             "delta_g_error_estimate": dg.error_estimate,
             "delta_g_row_norms": dg.row_norms,
+            "delta_g_converged": dg.converged,
         });
         print(&format!("{}\n", serde_json::to_string_pretty(&out)?))
     } else {
@@ -125,8 +134,15 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
         )?;
         writeln!(
             t,
-            "observer bandwidths g = {:?} rad/s; delta_G (Theorem 9) = {:.6e} (+/- {:.1e})",
-            c.observer_bandwidth_rad_s, dg.value, dg.error_estimate
+            "observer bandwidths g = {:?} rad/s; delta_G (Theorem 9) = {:.6e} (+/- {:.1e}){}",
+            c.observer_bandwidth_rad_s,
+            dg.value,
+            dg.error_estimate,
+            if dg.converged {
+                ""
+            } else {
+                " (not converged to the requested accuracy)"
+            }
         )?;
         print(&t)
     }

@@ -6,13 +6,15 @@
 //! and the iteration count; with `--json` one JSON object with the keys `s`, `k`,
 //! `closed_loop_poles` (list of `[re, im]`), `relative_residual`, `iterations`.
 //! Bad input (unreadable file, malformed JSON, unknown keys, ragged rows, matrices that do
-//! not fit, a problem without a stabilising solution) exits with code 2.
+//! not fit, more than 100 states or inputs, a problem without a stabilising solution or
+//! outside the range of double precision) exits with code 2.
 
 use crate::exit::bad_input;
 use crate::report::print;
 use clap::Args;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
 use hexadob_design::DesignError;
+use hexadob_sim::toml_input::{shorten, MAX_QUOTE_BYTES};
 use nalgebra::DMatrix;
 use serde::Deserialize;
 use serde_json::json;
@@ -103,8 +105,13 @@ pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
     let path = args.system.display();
     let text = std::fs::read_to_string(&args.system)
         .map_err(|e| bad_input(format!("cannot read {path}: {e}")))?;
-    let file: SystemFile =
-        serde_json::from_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))?;
+    // The parser's message can quote a value of the file: at most a few lines of it.
+    let file: SystemFile = serde_json::from_str(&text).map_err(|e| {
+        bad_input(format!(
+            "{path}: {}",
+            shorten(&e.to_string(), MAX_QUOTE_BYTES)
+        ))
+    })?;
     let parse = |field: &str, rows: &[Vec<f64>]| {
         matrix(field, rows).map_err(|e| bad_input(format!("{path}: {e}")))
     };

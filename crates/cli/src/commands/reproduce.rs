@@ -22,23 +22,25 @@
 use crate::atomic::{write_atomic, write_dir_atomic};
 use crate::exit::bad_input;
 use crate::figures::{render_png, render_svg};
-use crate::output::write_run_files;
+use crate::output::{write_run_files, RunRecorder};
 use crate::presets;
 use crate::progress;
 use crate::report::print;
 use crate::reproduce_report::claims::{
-    self, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict, VsW, TORQUE_RUN,
+    self, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict, TORQUE_RUN,
 };
 use crate::reproduce_report::content::{self, RenderedFigure, ReportInput, RunRecord};
 use crate::reproduce_report::paper_figures::PaperFigure;
+use crate::reproduce_report::vs_w::VsWAccumulator;
 use crate::reproduce_report::{html, markdown};
 use crate::scenario_source::sim_error;
+use crate::trace_buffer::TraceBuffer;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::lqr::attitude_model;
 use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::{ControllerDesign, Entry, Sample, Scenario, SimError, Simulation};
+use hexadob_sim::{ControllerDesign, Entry, Scenario, SimError, Simulation};
 use indicatif::ProgressBar;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -68,7 +70,7 @@ pub struct ReproduceArgs {
     /// For quick looks and tests: run every scenario for SECONDS instead of
     /// its own duration (the ultimate-bound window scales with it). The
     /// report then does not reproduce the paper's numbers.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
 }
 
@@ -80,10 +82,11 @@ struct Job {
     scenario: Scenario,
 }
 
-/// A finished run: what the report needs, and its samples for the figures.
+/// A finished run: what the report needs, and its samples for the figures
+/// (None for a run that diverged).
 struct Done {
     record: RunRecord,
-    samples: Vec<Sample>,
+    figures: Option<TraceBuffer>,
 }
 
 /// One progress bar over every task, each reporting its own fraction done.
@@ -119,7 +122,8 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     if let Some(d) = args.duration_s {
         if !(d.is_finite() && d > 0.0) {
             return Err(bad_input(format!(
-                "--duration-s {d}: must be a positive number of seconds"
+                "--duration-s {}: must be a positive number of seconds",
+                hexadob_design::error::fmt_num(d)
             )));
         }
     }
@@ -266,39 +270,57 @@ fn delta_g_of(design: &ControllerDesign) -> Result<DeltaG, String> {
     .map_err(|e| e.to_string())
 }
 
-/// Runs one job and writes its folder into `dir`.
+/// Runs one job and writes its folder into `dir`: the time series streamed
+/// to `timeseries.csv` as the run goes, Δ̂ against w accumulated alongside.
 fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<Done> {
     let origin = format!("run {}", job.name);
     let mut sim = Simulation::new(&job.scenario, &[]).map_err(|e| sim_error(e, &origin))?;
     let design = sim.design().clone();
     let v_true = sim.v_true();
+    let rotors_modelled = sim.rotors_modelled();
     let delta_g =
         (job.scenario.controller.kind == ControllerKind::LqrDob).then(|| delta_g_of(&design));
-    let result = sim.run(true, |f| progress.set(task, 0.3 * f));
     let run_dir = dir.join(&job.name);
     std::fs::create_dir(&run_dir)
         .with_context(|| format!("cannot create {}", run_dir.display()))?;
-    let (outcome, samples) = match result {
-        Ok(output) => {
-            write_run_files(&run_dir, &job.scenario, &output, &job.name)?;
-            let d = &job.scenario.disturbance;
-            let has_w = !(d.sine.is_empty()
-                && d.constant.is_empty()
-                && d.step.is_empty()
-                && d.gust.is_empty()
-                && d.series.is_empty());
-            let vs_w = has_w
-                .then(|| VsW::of(&output.samples, w_scale(&job.scenario, &v_true)))
-                .flatten();
+    let d = &job.scenario.disturbance;
+    let has_w = !(d.sine.is_empty()
+        && d.constant.is_empty()
+        && d.step.is_empty()
+        && d.gust.is_empty()
+        && d.series.is_empty());
+    let mut vs_w = has_w.then(|| VsWAccumulator::new(w_scale(&job.scenario, &v_true)));
+    let csv_path = run_dir.join("timeseries.csv");
+    let mut recorder = RunRecorder::create(&csv_path, rotors_modelled)?.with_observer(|s| {
+        if let Some(acc) = vs_w.as_mut() {
+            acc.add(s);
+        }
+    });
+    let result = sim.run_with(&mut recorder, |f| progress.set(task, 0.3 * f));
+    let (outcome, figures) = match result {
+        Ok(summary) => {
+            let (_, figures) = recorder.finish()?;
+            write_run_files(
+                &run_dir,
+                &job.scenario,
+                &summary.metrics,
+                &figures,
+                rotors_modelled,
+                &job.name,
+            )?;
             (
                 Outcome::Completed {
-                    metrics: output.metrics,
-                    vs_w,
+                    metrics: summary.metrics,
+                    vs_w: vs_w.and_then(VsWAccumulator::finish),
                 },
-                output.samples,
+                Some(figures),
             )
         }
         Err(SimError::Diverged { t_s, reason }) => {
+            // A diverged run's folder holds its scenario and outcome only.
+            drop(recorder);
+            std::fs::remove_file(&csv_path)
+                .with_context(|| format!("cannot remove {}", csv_path.display()))?;
             let toml = job
                 .scenario
                 .to_toml_string()
@@ -314,7 +336,14 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
             text.push('\n');
             std::fs::write(run_dir.join("outcome.json"), text)
                 .with_context(|| format!("cannot write {}/outcome.json", job.name))?;
-            (Outcome::Diverged { t_s, reason }, Vec::new())
+            (Outcome::Diverged { t_s, reason }, None)
+        }
+        Err(SimError::Recording { source, .. }) => {
+            return Err(anyhow!(
+                "cannot write {}: {}",
+                csv_path.display(),
+                source.inner()
+            ))
         }
         Err(e) => return Err(sim_error(e, &origin)),
     };
@@ -331,7 +360,7 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
             v_true,
             delta_g,
         },
-        samples,
+        figures,
     })
 }
 
@@ -359,14 +388,10 @@ fn paper_figures(
             let Some(run) = done.iter().find(|d| d.record.facts.name == name) else {
                 return Ok(None);
             };
-            if run.samples.is_empty() {
+            let Some(samples) = run.figures.as_ref().filter(|f| !f.is_empty()) else {
                 return Ok(None);
-            }
-            let drawn = figure.build(
-                *half,
-                &run.samples,
-                run.record.facts.scenario.disturbance.entry,
-            );
+            };
+            let drawn = figure.build(*half, samples, run.record.facts.scenario.disturbance.entry);
             let svg = render_svg(&drawn)?;
             let png = render_png(&drawn)?;
             let stem = figure.stem(*half);

@@ -25,7 +25,7 @@
 //! reason of the divergence as the reason.
 
 use hexadob_sim::scenario::ReferenceKind;
-use hexadob_sim::{Metrics, Sample, Scenario};
+use hexadob_sim::{Metrics, Scenario};
 
 /// "Excellent tracking": the ultimate bound on every axis is below this, deg.
 pub const TRACK_BOUND_DEG: f64 = 0.1;
@@ -119,90 +119,7 @@ pub fn preset_name(half: Half, case: u8, mission: Mission) -> String {
 /// The name of the torque-entry run (paper-case3-hover with `entry = "torque"`).
 pub const TORQUE_RUN: &str = "paper-case3-hover-torque-entry";
 
-/// Δ̂ compared with the external disturbance w, from the recorded samples
-/// (`timeseries.csv` columns `dhat_*` and `w_*`), per axis, in the units of u.
-///
-/// The paper's Figs. 15 and 18 compare Δ̂ with w itself. With w entering at
-/// the input (the plant sees V·(u + w), V = s·V^N, s = 1.9) the true Δ of
-/// eq. 26 is (s − 1)·u + s·w plus the nonlinear terms and −(V^N)⁻¹·r̈; a
-/// loop that compensates Δ (u ≈ −Δ̂ ≈ −Δ) then has s·Δ ≈ s·w, i.e. Δ ≈ w:
-/// the comparison is unscaled. With w a torque in N·m (`entry = "torque"`)
-/// the same argument gives Δ ≈ w/(J·V) with the true J and V, so w is
-/// compared in those units: `w_u = w·scale`, scale 1 for `input` and
-/// 1/(J_true·V_true) per axis for `torque`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct VsW {
-    /// The factor that puts w in the units of u, per axis.
-    pub scale: [f64; 3],
-    /// √(mean (Δ̂ − w·scale)²) over the recorded samples.
-    pub rms_dhat_minus_w: [f64; 3],
-    /// √(mean (w·scale)²) over the recorded samples.
-    pub rms_w: [f64; 3],
-    /// As `rms_dhat_minus_w` after a trailing moving average over
-    /// [`SMOOTHING_S`] of both signals: how far the low-frequency part of Δ̂
-    /// is from w (informative; no verdict uses it).
-    pub rms_smoothed_diff: [f64; 3],
-}
-
-/// Window of the moving average behind [`VsW::rms_smoothed_diff`], s.
-pub const SMOOTHING_S: f64 = 0.2;
-
-/// Trailing moving average over `n` samples (fewer at the start).
-fn moving_average(v: &[f64], n: usize) -> Vec<f64> {
-    let n = n.max(1);
-    let mut out = Vec::with_capacity(v.len());
-    let mut acc = 0.0;
-    for (i, x) in v.iter().enumerate() {
-        acc += x;
-        if i >= n {
-            acc -= v[i - n];
-        }
-        out.push(acc / (i + 1).min(n) as f64);
-    }
-    out
-}
-
-impl VsW {
-    /// The comparison over `samples` with w scaled by `scale` (None when
-    /// there are no samples).
-    pub fn of(samples: &[Sample], scale: [f64; 3]) -> Option<VsW> {
-        if samples.is_empty() {
-            return None;
-        }
-        let n = samples.len() as f64;
-        let rms = |value: &dyn Fn(&Sample) -> f64| {
-            (samples.iter().map(|s| value(s).powi(2)).sum::<f64>() / n).sqrt()
-        };
-        let mut out = VsW {
-            scale,
-            rms_dhat_minus_w: std::array::from_fn(|i| rms(&|s| s.delta_hat[i] - s.w[i] * scale[i])),
-            rms_w: std::array::from_fn(|i| rms(&|s| s.w[i] * scale[i])),
-            rms_smoothed_diff: [0.0; 3],
-        };
-        let dt = match samples {
-            [a, b, ..] => b.t_s - a.t_s,
-            _ => SMOOTHING_S,
-        };
-        let window = if dt > 0.0 {
-            (SMOOTHING_S / dt).round() as usize
-        } else {
-            1
-        };
-        for (i, out_i) in out.rms_smoothed_diff.iter_mut().enumerate() {
-            let dhat: Vec<f64> = samples.iter().map(|s| s.delta_hat[i]).collect();
-            let w: Vec<f64> = samples.iter().map(|s| s.w[i] * scale[i]).collect();
-            let (dm, wm) = (moving_average(&dhat, window), moving_average(&w, window));
-            *out_i = (dm
-                .iter()
-                .zip(&wm)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                / n)
-                .sqrt();
-        }
-        Some(out)
-    }
-}
+pub use crate::reproduce_report::vs_w::{VsW, SMOOTHING_S};
 
 /// How a run ended, as far as the claims are concerned.
 // A dozen of these per report: boxing the metrics would buy nothing.
@@ -1106,35 +1023,6 @@ mod tests {
             let back: f64 = num(x).parse().unwrap();
             assert!((back - x).abs() <= 5e-4 * x.abs(), "{x} -> {}", num(x));
         }
-    }
-
-    #[test]
-    fn vs_w_compares_dhat_with_scaled_w_raw_and_smoothed() {
-        // Δ̂ = 2·w plus an alternating ±1 (noise a moving average removes).
-        let samples: Vec<Sample> = (0..1000)
-            .map(|k| {
-                let t = f64::from(k) * 1e-3;
-                let w = (2.0 * t).sin();
-                let noise = if k % 2 == 0 { 1.0 } else { -1.0 };
-                Sample {
-                    t_s: t,
-                    eta_deg: [0.0; 3],
-                    ref_deg: [0.0; 3],
-                    err_deg: [0.0; 3],
-                    u: [0.0; 3],
-                    delta_hat: [2.0 * w + noise, 2.0 * w, 0.0],
-                    delta: [0.0; 3],
-                    w: [w; 3],
-                    rotor_speed_rad_s: [0.0; 6],
-                }
-            })
-            .collect();
-        let v = VsW::of(&samples, [2.0, 2.0, 1.0]).unwrap();
-        assert!(v.rms_dhat_minus_w[1] < 1e-12);
-        assert!((v.rms_dhat_minus_w[0] - 1.0).abs() < 1e-12);
-        assert!(v.rms_smoothed_diff[0] < 0.05, "{:?}", v.rms_smoothed_diff);
-        assert!((v.rms_dhat_minus_w[2] - v.rms_w[2]).abs() < 1e-12);
-        assert!(VsW::of(&[], [1.0; 3]).is_none());
     }
 
     #[test]

@@ -10,7 +10,8 @@
 use super::claims::{preset_name, Half, Mission};
 use crate::figures::Figure;
 use crate::run_figures::{attitude_figure, disturbance_figure, errors_figure, inputs_figure};
-use hexadob_sim::{Entry, Sample};
+use crate::trace_buffer::TraceBuffer;
+use hexadob_sim::Entry;
 
 /// What a paper figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,8 +112,8 @@ impl PaperFigure {
         )
     }
 
-    /// The figure drawn from the run's samples.
-    pub fn build(&self, half: Half, samples: &[Sample], entry: Entry) -> Figure {
+    /// The figure drawn from the run's recorded samples.
+    pub fn build(&self, half: Half, samples: &TraceBuffer, entry: Entry) -> Figure {
         let title = match half {
             Half::Paper => format!(
                 "Fig. {}: Case {}, {} mission",
@@ -137,7 +138,7 @@ impl PaperFigure {
 
 /// Three rows (roll, pitch, yaw), two columns: (a) attitude and reference,
 /// (b) tracking error.
-pub fn tracking_figure(samples: &[Sample], title: &str) -> Figure {
+pub fn tracking_figure(samples: &TraceBuffer, title: &str) -> Figure {
     let attitude = attitude_figure(samples, title).panels;
     let errors = errors_figure(samples, title).panels;
     let mut panels = Vec::with_capacity(6);
@@ -157,6 +158,7 @@ pub fn tracking_figure(samples: &[Sample], title: &str) -> Figure {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexadob_sim::Sample;
 
     #[test]
     fn fourteen_paper_figures_ten_tuned() {
@@ -186,7 +188,7 @@ mod tests {
                 rotor_speed_rad_s: [0.0; 6],
             })
             .collect();
-        let f = tracking_figure(&samples, "Fig. 5");
+        let f = tracking_figure(&TraceBuffer::of(&samples), "Fig. 5");
         assert_eq!(f.columns, 2);
         assert_eq!(f.panels.len(), 6);
         assert!(f.panels[0].title.starts_with("(a) roll"));

@@ -9,6 +9,7 @@
 //! | [`markdown`] | `report.md` |
 //! | [`html`] | `report.html`, self-contained |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
+//! | [`vs_w`] | Δ̂ against w, accumulated as the samples stream past |
 //!
 //! (This directory is loaded with a `#[path]` attribute from `main.rs`
 //! because `src/report.rs`, the terminal tables of `simulate`, holds the
@@ -20,3 +21,4 @@ pub mod document;
 pub mod html;
 pub mod markdown;
 pub mod paper_figures;
+pub mod vs_w;
