@@ -46,6 +46,9 @@
 //! - [`pid`]: a per-axis PID on the same error signals, the classic baseline.
 //! - [`controller`]: [`AttitudeController`], which owns all of the above and
 //!   runs one fixed-rate step.
+//! - [`interface`]: the [`FlightController`] trait every controller offers a
+//!   simulator: sensors and reference in, u of eq. 10 out, flags.
+//! - [`rivals`]: PX4's cascade, INDI and ADRC behind that trait.
 //!
 //! ## Example
 //!
@@ -86,11 +89,13 @@ pub mod attitude;
 pub mod controller;
 pub mod error;
 pub mod integrators;
+pub mod interface;
 pub mod lqr;
 pub mod mixer;
 pub mod observer;
 pub mod pid;
 pub mod prefilter;
+pub mod rivals;
 pub mod state;
 
 pub use attitude::Attitude;
@@ -100,6 +105,7 @@ pub use controller::{
 };
 pub use error::SettingsError;
 pub use integrators::Discretization;
+pub use interface::{Delivered, FlightController, Output, SensorData, SensorEnvelope, StepFlags};
 pub use lqr::LqrGain;
 pub use mixer::{Allocation, Mixer, MixerLimits, RotorGeometry};
 pub use observer::{DisturbanceObserver, ObserverSettings};
