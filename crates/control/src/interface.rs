@@ -180,8 +180,8 @@ impl<T: Real> Default for SensorEnvelope<T> {
 }
 
 impl<T: Real> SensorEnvelope<T> {
-    /// Checks that every bound is positive and finite; `prefix` names the
-    /// controller (e.g. `"px4.envelope"`).
+    /// Checks that every bound is positive and finite (and the quaternion
+    /// tolerance below 0.5); errors carry the names in `fields`.
     pub fn validate(&self, fields: &EnvelopeFields) -> Result<(), SettingsError> {
         for (field, x) in [
             (fields.max_rate, self.max_rate_rad_s),
