@@ -124,6 +124,16 @@ impl<T: Real> Output<T> {
     }
 }
 
+impl<T: Real> Output<T> {
+    /// The output held over a rejected step: the same numbers, the
+    /// invalid-input and invalid-dt flags set as given.
+    pub(crate) fn hold(&mut self, invalid_input: bool, invalid_dt: bool) -> Self {
+        self.flags.invalid_input = invalid_input;
+        self.flags.invalid_dt = invalid_dt;
+        *self
+    }
+}
+
 /// What the rotors delivered for the last [`Output`], in the units of u.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Delivered<T: Real> {

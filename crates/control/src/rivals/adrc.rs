@@ -455,12 +455,6 @@ impl<T: Real> AdrcController<T> {
         &self.diagnostics
     }
 
-    fn hold(&mut self, input_bad: bool, dt_bad: bool) -> Output<T> {
-        self.last.flags.invalid_input = input_bad;
-        self.last.flags.invalid_dt = dt_bad;
-        self.last
-    }
-
     /// Advances the ESO to this sample `y` with the coefficients of the last
     /// step and the input delivered over it.
     fn observe(&mut self, y: &Vector3<T>) {
@@ -503,7 +497,9 @@ impl<T: Real> FlightController<T> for AdrcController<T> {
         let checked = self.settings.envelope.check_euler(sensors);
         let reference = ReferenceSample::read(reference);
         let (Some((euler, omega)), Some(r), true) = (checked, reference, dt_valid) else {
-            return self.hold(checked.is_none() || reference.is_none(), !dt_valid);
+            return self
+                .last
+                .hold(checked.is_none() || reference.is_none(), !dt_valid);
         };
         let y = euler.eta_rad;
         let (eta_dot, near_singularity) = euler.euler_rates(&omega, self.cos_theta_min);
@@ -513,7 +509,7 @@ impl<T: Real> FlightController<T> for AdrcController<T> {
         let next_coefficients = if dt_s != self.coefficients.period_s {
             match StepCoefficients::new(&self.settings, dt_s) {
                 Ok(c) => Some(c),
-                Err(()) => return self.hold(false, true),
+                Err(()) => return self.last.hold(false, true),
             }
         } else {
             None

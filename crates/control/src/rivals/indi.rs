@@ -328,12 +328,6 @@ impl<T: Real> IndiController<T> {
         &self.diagnostics
     }
 
-    fn hold(&mut self, input_bad: bool, dt_bad: bool) -> Output<T> {
-        self.last.flags.invalid_input = input_bad;
-        self.last.flags.invalid_dt = dt_bad;
-        self.last
-    }
-
     /// Re-forms the filters and per-sample coefficients for another step size
     /// (more than 1 % away from the one in use), keeping the filter histories.
     fn retune(&mut self, dt_s: T) {
@@ -369,7 +363,9 @@ impl<T: Real> FlightController<T> for IndiController<T> {
         let checked = self.settings.envelope.check(sensors);
         let reference = ReferenceSample::read(reference);
         let (Some(s), Some(r), true) = (checked, reference, dt_valid) else {
-            return self.hold(checked.is_none() || reference.is_none(), !dt_valid);
+            return self
+                .last
+                .hold(checked.is_none() || reference.is_none(), !dt_valid);
         };
         let nominal = self.coefficients.period_s;
         if (dt_s - nominal).abs() > T::lit(0.01) * nominal {

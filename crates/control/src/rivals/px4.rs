@@ -249,12 +249,6 @@ impl<T: Real> Px4Controller<T> {
         }
         (pos, neg)
     }
-
-    fn hold(&mut self, input_bad: bool, dt_bad: bool) -> Output<T> {
-        self.last.flags.invalid_input = input_bad;
-        self.last.flags.invalid_dt = dt_bad;
-        self.last
-    }
 }
 
 impl<T: Real> FlightController<T> for Px4Controller<T> {
@@ -267,7 +261,9 @@ impl<T: Real> FlightController<T> for Px4Controller<T> {
         let checked = self.settings.envelope.check(sensors);
         let reference = ReferenceSample::read(reference);
         let (Some(s), Some(r), true) = (checked, reference, dt_valid) else {
-            return self.hold(checked.is_none() || reference.is_none(), !dt_valid);
+            return self
+                .last
+                .hold(checked.is_none() || reference.is_none(), !dt_valid);
         };
         // mc_rate_control guards dt to [0.125 ms, 20 ms]; vehicle_angular_velocity
         // its differentiation interval to [20 us, 20 ms].
