@@ -1,9 +1,9 @@
-//! Atomic output: a file or a whole directory appears complete or not at all.
+//! Atomic files: [`write_atomic`] makes a file appear complete or not at all.
 //!
-//! Both helpers build the new content under a hidden sibling name in the same
+//! It builds the new content under a hidden sibling name in the same
 //! directory (so the final step is a rename within one file system) and
-//! remove it again on any error, so an interrupted or failed run never leaves
-//! half-written output behind.
+//! removes it again on any error. Whole output folders are
+//! [`crate::out_dir`]'s.
 
 // A general-purpose module inside the binary crate: not every command uses
 // every item (say, `render_png` or `LineStyle::with_width`), which would be
@@ -11,7 +11,6 @@
 // the test build (clippy --all-targets) still reports code that is truly dead.
 #![cfg_attr(not(test), allow(dead_code))]
 
-use anyhow::{bail, Context as _};
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
@@ -25,7 +24,7 @@ const MAX_ATTEMPTS: u32 = 64;
 
 /// The parent directory and the final name of `path`, or an error when `path`
 /// names no file (`/`, `..`, an empty path).
-fn split_path(path: &Path) -> io::Result<(PathBuf, String)> {
+pub(crate) fn split_path(path: &Path) -> io::Result<(PathBuf, String)> {
     let name = path.file_name().ok_or_else(|| {
         io::Error::new(
             io::ErrorKind::InvalidInput,
@@ -47,7 +46,7 @@ fn sibling(parent: &Path, name: &str, tag: &str) -> PathBuf {
 
 /// Makes a rename in `dir` durable (best effort; a no-op where directories
 /// cannot be opened).
-fn sync_dir(dir: &Path) {
+pub(crate) fn sync_dir(dir: &Path) {
     #[cfg(unix)]
     if let Ok(d) = File::open(dir) {
         let _ = d.sync_all();
@@ -93,95 +92,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
             Err(e)
         }
     }
-}
-
-/// Removes a temporary directory when dropped, unless disarmed: cleans up on
-/// errors and on panics inside the caller's closure alike.
-struct TempDir {
-    path: PathBuf,
-    armed: bool,
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        if self.armed {
-            let _ = fs::remove_dir_all(&self.path);
-        }
-    }
-}
-
-/// Produces the directory `final_dir` atomically.
-///
-/// Creates a sibling temporary directory `.<name>.tmp-<pid>-<n>` (creating
-/// the parent directories if needed), lets `fill` write the content into it,
-/// then moves it into place by rename. An existing `final_dir` is first
-/// renamed away (to `.<name>.old-<pid>-<n>`) and removed once the new one is
-/// in place, so `final_dir` always holds either the old complete content or
-/// the new complete content. If `fill` fails (or panics), or any step fails,
-/// the temporary directory is removed and an existing `final_dir` is kept as
-/// it was.
-///
-/// It is an error for `final_dir` to exist as anything but a directory (a
-/// file or a symbolic link is never replaced).
-pub fn write_dir_atomic(
-    final_dir: &Path,
-    fill: impl FnOnce(&Path) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    let (parent, name) = split_path(final_dir)?;
-    let existed = match fs::symlink_metadata(final_dir) {
-        Ok(meta) if meta.is_dir() => true,
-        Ok(_) => bail!(
-            "{}: exists and is not a directory; not replacing it",
-            final_dir.display()
-        ),
-        Err(e) if e.kind() == io::ErrorKind::NotFound => false,
-        Err(e) => return Err(e).with_context(|| format!("cannot inspect {}", final_dir.display())),
-    };
-    fs::create_dir_all(&parent)
-        .with_context(|| format!("cannot create directory {}", parent.display()))?;
-
-    let mut attempts = 0;
-    let mut tmp = loop {
-        let path = sibling(&parent, &name, "tmp");
-        match fs::create_dir(&path) {
-            Ok(()) => break TempDir { path, armed: true },
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempts < MAX_ATTEMPTS => {
-                attempts += 1;
-            }
-            Err(e) => {
-                return Err(e).with_context(|| {
-                    format!(
-                        "cannot create a temporary directory in {}",
-                        parent.display()
-                    )
-                })
-            }
-        }
-    };
-
-    fill(&tmp.path)?;
-
-    if existed {
-        let old = sibling(&parent, &name, "old");
-        fs::rename(final_dir, &old)
-            .with_context(|| format!("cannot move the previous {} aside", final_dir.display()))?;
-        if let Err(e) = fs::rename(&tmp.path, final_dir) {
-            // Put the previous output back; the temporary one is dropped.
-            let _ = fs::rename(&old, final_dir);
-            return Err(e)
-                .with_context(|| format!("cannot move {} into place", final_dir.display()));
-        }
-        tmp.armed = false;
-        // The new output is complete and in place: failing to delete the old
-        // copy is not worth failing the run for.
-        let _ = fs::remove_dir_all(&old);
-    } else {
-        fs::rename(&tmp.path, final_dir)
-            .with_context(|| format!("cannot move {} into place", final_dir.display()))?;
-        tmp.armed = false;
-    }
-    sync_dir(&parent);
-    Ok(())
 }
 
 #[cfg(test)]
@@ -235,98 +145,5 @@ mod tests {
         assert_eq!(names(dir.path()), vec!["blocker"]);
         // No file name at all.
         assert!(write_atomic(Path::new("/"), b"x").is_err());
-    }
-
-    #[test]
-    fn write_dir_atomic_creates_fresh_directory() {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("nested").join("out");
-        write_dir_atomic(&out, |tmp| {
-            assert_ne!(tmp, out.as_path());
-            assert!(tmp.is_dir());
-            fs::write(tmp.join("a.txt"), b"a")?;
-            fs::create_dir(tmp.join("sub"))?;
-            fs::write(tmp.join("sub").join("b.txt"), b"b")?;
-            Ok(())
-        })
-        .unwrap();
-        assert_eq!(names(&out), vec!["a.txt", "sub"]);
-        assert_eq!(fs::read(out.join("sub").join("b.txt")).unwrap(), b"b");
-        assert_eq!(names(&dir.path().join("nested")), vec!["out"]);
-    }
-
-    #[test]
-    fn write_dir_atomic_replaces_existing_directory() {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("out");
-        fs::create_dir(&out).unwrap();
-        fs::write(out.join("stale.txt"), b"old").unwrap();
-        write_dir_atomic(&out, |tmp| {
-            // The old content is still in place while the new one is built.
-            assert!(out.join("stale.txt").exists());
-            fs::write(tmp.join("new.txt"), b"new")?;
-            Ok(())
-        })
-        .unwrap();
-        assert_eq!(names(&out), vec!["new.txt"]);
-        assert_eq!(names(dir.path()), vec!["out"]);
-    }
-
-    #[test]
-    fn write_dir_atomic_failure_leaves_nothing_behind() {
-        let dir = tempfile::tempdir().unwrap();
-        // Fresh target: nothing at all is left.
-        let out = dir.path().join("out");
-        let err = write_dir_atomic(&out, |tmp| {
-            fs::write(tmp.join("half.txt"), b"half")?;
-            bail!("simulated failure")
-        })
-        .unwrap_err();
-        assert!(err.to_string().contains("simulated failure"), "{err:#}");
-        assert!(!out.exists());
-        assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
-
-        // Existing target: the previous content is kept untouched.
-        fs::create_dir(&out).unwrap();
-        fs::write(out.join("good.txt"), b"good").unwrap();
-        let err = write_dir_atomic(&out, |tmp| {
-            fs::write(tmp.join("half.txt"), b"half")?;
-            bail!("simulated failure")
-        });
-        assert!(err.is_err());
-        assert_eq!(names(&out), vec!["good.txt"]);
-        assert_eq!(fs::read(out.join("good.txt")).unwrap(), b"good");
-        assert_eq!(names(dir.path()), vec!["out"]);
-    }
-
-    #[test]
-    fn write_dir_atomic_panic_in_fill_leaves_nothing_behind() {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("out");
-        let result = std::panic::catch_unwind(|| {
-            let _ = write_dir_atomic(&out, |tmp| {
-                fs::write(tmp.join("half.txt"), b"half").unwrap();
-                panic!("simulated panic");
-            });
-        });
-        assert!(result.is_err());
-        assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
-    }
-
-    #[test]
-    fn write_dir_atomic_refuses_to_replace_a_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("out");
-        fs::write(&out, b"a file").unwrap();
-        let mut called = false;
-        let err = write_dir_atomic(&out, |_| {
-            called = true;
-            Ok(())
-        })
-        .unwrap_err();
-        assert!(!called);
-        assert!(err.to_string().contains("not a directory"), "{err:#}");
-        assert_eq!(fs::read(&out).unwrap(), b"a file");
-        assert_eq!(names(dir.path()), vec!["out"]);
     }
 }

@@ -313,7 +313,7 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>, FigureError> {
 /// file is written atomically (temporary file in the same directory, then
 /// rename), so no file is ever left half-written; if writing the PNG fails,
 /// the SVG written just before stays (write into a directory made with
-/// `atomic::write_dir_atomic` for all-or-nothing output). The directory must
+/// `out_dir::OutputDir` for all-or-nothing output). The directory must
 /// exist.
 pub fn write_figure(figure: &Figure, stem: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let svg_path = with_suffix(stem, "svg");

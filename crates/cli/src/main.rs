@@ -3,7 +3,11 @@
 //! libraries.
 //!
 //! Exit codes: 0 success, 1 a run that failed (diverged, could not write its
-//! output), 2 bad input or usage. Errors are printed on stderr as one chain of
+//! output; or wrote its output but could not print its summary, which the
+//! message says), 2 bad input or usage (including an `--out` folder that
+//! holds files hexadob did not write), 128 + the signal's number when
+//! SIGINT, SIGTERM or SIGHUP interrupted it (130, 143, 129; the unfinished
+//! output is removed). Errors are printed on stderr as one chain of
 //! messages, never as a backtrace.
 #![forbid(unsafe_code)]
 
@@ -11,6 +15,9 @@ mod atomic;
 mod commands;
 mod exit;
 mod figures;
+mod input_file;
+mod manifest;
+mod out_dir;
 mod output;
 mod presets;
 mod progress;
@@ -19,6 +26,8 @@ mod report;
 mod reproduce_report;
 mod run_figures;
 mod scenario_source;
+mod signals;
+mod staging;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -4,7 +4,6 @@
 //! Floats are written with Rust's shortest round-trip formatting, so reading
 //! the CSV back gives the recorded values bit for bit.
 
-use crate::exit::bad_input;
 use crate::figures::write_figure;
 use crate::run_figures::run_figures;
 use anyhow::Context as _;
@@ -70,7 +69,7 @@ fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<PathBuf> {
 /// PNG, figures titled `title`. Returns the paths written.
 ///
 /// Files are written in place: call it on a directory being built by
-/// `atomic::write_dir_atomic` for all-or-nothing output.
+/// `out_dir::OutputDir` for all-or-nothing output.
 pub fn write_run_files(
     dir: &Path,
     scenario: &Scenario,
@@ -149,60 +148,5 @@ mod tests {
         let back: Metrics = serde_json::from_str(&text).unwrap();
         assert_eq!(back, m);
         assert!(text.contains("\n  \"axes\": {"));
-    }
-}
-
-/// Refuses, before running anything, an output path that cannot or should
-/// not be replaced: it must name a directory that is absent, empty, or holds
-/// `marker` (a file the command itself writes, so earlier output of the same
-/// command is the only non-empty directory it replaces).
-pub fn check_out_dir(out: &Path, marker: &str, command: &str) -> anyhow::Result<()> {
-    if out.file_name().is_none() {
-        return Err(bad_input(format!(
-            "--out {}: must name a directory to create or replace",
-            out.display()
-        )));
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Ok(meta) => meta,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(bad_input(format!("--out {}: {e}", out.display()))),
-    };
-    if !meta.is_dir() {
-        return Err(bad_input(format!(
-            "--out {}: exists and is not a directory; not replacing it",
-            out.display()
-        )));
-    }
-    let empty = std::fs::read_dir(out)
-        .map_err(|e| bad_input(format!("--out {}: {e}", out.display())))?
-        .next()
-        .is_none();
-    if !empty && !out.join(marker).is_file() {
-        return Err(bad_input(format!(
-            "--out {}: exists and does not look like {command} output (no {marker}); \
-             not replacing it",
-            out.display()
-        )));
-    }
-    Ok(())
-}
-
-#[cfg(test)]
-mod out_dir_tests {
-    use super::check_out_dir;
-
-    #[test]
-    fn out_dir_without_the_marker_is_refused() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("precious.txt"), b"x").unwrap();
-        let err = check_out_dir(dir.path(), "report.md", "reproduce").unwrap_err();
-        assert_eq!(crate::exit::code_for(&err), crate::exit::EXIT_BAD_INPUT);
-        assert!(err.to_string().contains("no report.md"));
-        std::fs::write(dir.path().join("report.md"), b"x").unwrap();
-        assert!(check_out_dir(dir.path(), "report.md", "reproduce").is_ok());
-        assert!(check_out_dir(&dir.path().join("new"), "metrics.json", "simulate").is_ok());
-        let file = dir.path().join("precious.txt");
-        assert!(check_out_dir(&file, "metrics.json", "simulate").is_err());
     }
 }

@@ -1,11 +1,23 @@
 //! Where a command's scenario comes from (`--preset NAME` or a TOML file),
 //! loading it with its disturbance series files, and sorting simulator
 //! errors into bad input (exit 2) and failed runs (exit 1).
+//!
+//! Every file is read with the caps of [`crate::input_file`]; a series file
+//! named by several `[[disturbance.series]]` entries is read and parsed once.
+//! [`LoadedScenario::for_run_folder`] gives the scenario as a run folder
+//! stores it: the series files are copied into the folder's `series/` and
+//! the scenario names the copies, so the folder's `scenario.toml` reruns as
+//! it is from any working directory.
 
 use crate::exit::bad_input;
+use crate::input_file::{
+    read_capped, read_text_capped, size_text, SCENARIO_TOML_MAX_BYTES, SERIES_CSV_MAX_BYTES,
+    SERIES_CSV_TOTAL_MAX_BYTES,
+};
 use crate::presets;
 use clap::Args;
 use hexadob_sim::{Scenario, SimError, Simulation, TimeSeries};
+use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 /// The scenario argument shared by `simulate` and `bench`: exactly one of a
@@ -21,13 +33,15 @@ pub struct ScenarioArgs {
     pub scenario: Option<PathBuf>,
 }
 
-/// A parsed, validated scenario with its disturbance series loaded.
+/// A parsed, validated scenario with its disturbance series files loaded.
 #[derive(Debug, Clone)]
 pub struct LoadedScenario {
     /// The scenario.
     pub scenario: Scenario,
-    /// The `[[disturbance.series]]` data, in order.
-    pub series: Vec<TimeSeries>,
+    /// The distinct series files as read (each once), and for each
+    /// `[[disturbance.series]]` entry the index of its file here.
+    series_files: Vec<SeriesFile>,
+    series_file_of_entry: Vec<usize>,
     /// Where it came from, for messages: `preset NAME` or the file path.
     pub origin: String,
     /// A short name for titles and reports: the scenario's `name`, else the
@@ -52,7 +66,7 @@ impl ScenarioArgs {
                 )
             }
             (None, Some(path)) => {
-                let text = std::fs::read_to_string(path).map_err(|e| {
+                let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES).map_err(|e| {
                     bad_input(format!("cannot read scenario file {}: {e}", path.display()))
                 })?;
                 let scenario = Scenario::from_toml_str(&text)
@@ -75,7 +89,7 @@ fn finish(
     origin: String,
     fallback_name: String,
 ) -> anyhow::Result<LoadedScenario> {
-    let series = load_series(&scenario, base, &origin)?;
+    let (series_files, series_file_of_entry) = load_series(&scenario, base, &origin)?;
     let display_name = if scenario.name.trim().is_empty() {
         fallback_name
     } else {
@@ -83,44 +97,150 @@ fn finish(
     };
     Ok(LoadedScenario {
         scenario,
-        series,
+        series_files,
+        series_file_of_entry,
         origin,
         display_name,
     })
 }
 
+/// One distinct series file: where it was read, its bytes and its data.
+#[derive(Debug, Clone)]
+struct SeriesFile {
+    path: PathBuf,
+    bytes: Vec<u8>,
+    series: TimeSeries,
+}
+
 /// Reads and parses every `[[disturbance.series]]` file, relative to `base`
-/// (empty: the current directory; absolute paths stay as they are).
-/// Errors name the scenario (`origin`), the entry, the file and, for bad
-/// data, the line.
-fn load_series(scenario: &Scenario, base: &Path, origin: &str) -> anyhow::Result<Vec<TimeSeries>> {
-    scenario
-        .disturbance
-        .series
-        .iter()
-        .enumerate()
-        .map(|(i, spec)| {
-            let path = base.join(&spec.file);
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                bad_input(format!(
-                    "{origin}: disturbance.series[{i}].file: cannot read {}: {e}",
-                    path.display()
-                ))
-            })?;
-            TimeSeries::from_csv_str(&text).map_err(|e| {
-                bad_input(format!(
-                    "{origin}: disturbance.series[{i}].file: {}: {e}",
-                    path.display()
-                ))
-            })
+/// (empty: the current directory; absolute paths stay as they are), each
+/// distinct file once. Returns the distinct files and, per entry, the index
+/// of its file. Errors name the scenario (`origin`), the entry, the file,
+/// the limit passed and, for bad data, the line.
+fn load_series(
+    scenario: &Scenario,
+    base: &Path,
+    origin: &str,
+) -> anyhow::Result<(Vec<SeriesFile>, Vec<usize>)> {
+    let mut files: Vec<SeriesFile> = Vec::new();
+    let mut index_of: HashMap<PathBuf, usize> = HashMap::new();
+    let mut of_entry = Vec::new();
+    let mut total_bytes: u64 = 0;
+    for (i, spec) in scenario.disturbance.series.iter().enumerate() {
+        let path = base.join(&spec.file);
+        let field = format!("{origin}: disturbance.series[{i}].file");
+        // The same file under two spellings (`w.csv`, `./w.csv`) is one file.
+        let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+        let k = match index_of.get(&key) {
+            Some(&k) => k,
+            None => {
+                let bytes = read_capped(&path, SERIES_CSV_MAX_BYTES).map_err(|e| {
+                    bad_input(format!("{field}: cannot read {}: {e}", path.display()))
+                })?;
+                let text = std::str::from_utf8(&bytes).map_err(|_| {
+                    bad_input(format!("{field}: {}: not UTF-8 text", path.display()))
+                })?;
+                let series = TimeSeries::from_csv_str(text)
+                    .map_err(|e| bad_input(format!("{field}: {}: {e}", path.display())))?;
+                files.push(SeriesFile {
+                    path: path.clone(),
+                    bytes,
+                    series,
+                });
+                index_of.insert(key, files.len() - 1);
+                files.len() - 1
+            }
+        };
+        total_bytes += files[k].bytes.len() as u64;
+        if total_bytes > SERIES_CSV_TOTAL_MAX_BYTES {
+            return Err(bad_input(format!(
+                "{field}: the series files of entries 0 to {i} add up to {}, more than the {} \
+                 limit for all series of a scenario (a file named by several entries counts \
+                 once per entry: the simulation keeps one table per entry)",
+                size_text(total_bytes),
+                size_text(SERIES_CSV_TOTAL_MAX_BYTES)
+            )));
+        }
+        of_entry.push(k);
+    }
+    Ok((files, of_entry))
+}
+
+/// The name of the copy of `source` in a run folder's `series/`: its file
+/// name with anything but ASCII letters, digits, `-`, `_` and `.` replaced by
+/// `_`, made unique among `taken` by a `-2`, `-3`… before the extension.
+fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
+    let raw = source
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut clean: String = raw
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
         })
-        .collect()
+        .collect();
+    // Never hidden, never empty, short enough for any file system.
+    clean = clean.trim_start_matches('.').chars().take(100).collect();
+    if clean.is_empty() {
+        clean = "series.csv".to_owned();
+    }
+    let (stem, ext) = match clean.rfind('.') {
+        Some(dot) if dot > 0 => (clean[..dot].to_owned(), clean[dot..].to_owned()),
+        _ => (clean.clone(), String::new()),
+    };
+    let mut name = clean;
+    let mut n = 2;
+    while taken.contains(&name) {
+        name = format!("{stem}-{n}{ext}");
+        n += 1;
+    }
+    name
 }
 
 impl LoadedScenario {
     /// A fresh simulation of the scenario (designs the controller).
     pub fn simulation(&self) -> anyhow::Result<Simulation> {
-        Simulation::new(&self.scenario, &self.series).map_err(|e| sim_error(e, &self.origin))
+        // One table per entry, as the simulation takes them; the copies live
+        // only until it has built its disturbance.
+        let series: Vec<TimeSeries> = self
+            .series_file_of_entry
+            .iter()
+            .map(|&k| self.series_files[k].series.clone())
+            .collect();
+        Simulation::new(&self.scenario, &series).map_err(|e| sim_error(e, &self.origin))
+    }
+
+    /// The scenario as a run folder stores it, and the files to store beside
+    /// it: every distinct series file is copied to `series/<name>` (paths
+    /// relative to the folder) and the scenario's `file` entries name the
+    /// copies, so `scenario.toml` in the folder reruns as it is, from any
+    /// working directory, and the folder is self-contained.
+    pub fn for_run_folder(&self) -> (Scenario, Vec<(String, &[u8])>) {
+        let mut taken = BTreeSet::new();
+        let copies: Vec<(String, &[u8])> = self
+            .series_files
+            .iter()
+            .map(|f| {
+                let name = copy_name(&f.path, &taken);
+                taken.insert(name.clone());
+                (format!("series/{name}"), f.bytes.as_slice())
+            })
+            .collect();
+        let mut scenario = self.scenario.clone();
+        for (spec, &k) in scenario
+            .disturbance
+            .series
+            .iter_mut()
+            .zip(&self.series_file_of_entry)
+        {
+            spec.file.clone_from(&copies[k].0);
+        }
+        (scenario, copies)
     }
 }
 

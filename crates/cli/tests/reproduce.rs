@@ -663,6 +663,10 @@ fn bad_input_is_refused_before_anything_runs() {
         &[],
     );
     assert_code(&run, 2);
-    assert!(text(&run.stderr).contains("report.md"));
+    assert!(
+        text(&run.stderr).contains("notes.txt was not written by hexadob"),
+        "{}",
+        text(&run.stderr)
+    );
     assert_eq!(std::fs::read(out.join("notes.txt")).unwrap(), b"mine");
 }

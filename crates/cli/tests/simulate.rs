@@ -423,14 +423,14 @@ fn a_diverging_run_exits_1_and_writes_nothing() {
     assert!(hidden_entries(dir).is_empty());
 
     // An existing output stays as it was.
-    std::fs::create_dir(dir.join("out")).unwrap();
-    std::fs::write(dir.join("out/metrics.json"), "{}").unwrap();
+    std::fs::write(dir.join("ok.toml"), "[simulation]\nduration_s = 0.1\n").unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "ok.toml", "--out", "out"]));
+    let before = std::fs::read(dir.join("out/metrics.json")).unwrap();
     let out = hexadob(dir, &["simulate", "spin.toml", "--out", "out"]);
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(
-        std::fs::read_to_string(dir.join("out/metrics.json")).unwrap(),
-        "{}"
-    );
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(std::fs::read(dir.join("out/metrics.json")).unwrap(), before);
+    assert!(hidden_entries(dir).is_empty());
+    assert_eq!(hidden_entries(&dir.join("out")), [".hexadob-manifest.json"]);
 }
 
 #[test]
@@ -438,21 +438,20 @@ fn an_existing_output_is_replaced_only_on_success() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let out_dir = dir.join("out");
-    std::fs::create_dir(&out_dir).unwrap();
-    std::fs::write(out_dir.join("metrics.json"), "old").unwrap();
-    std::fs::write(out_dir.join("stale.txt"), "old").unwrap();
+    std::fs::write(dir.join("first.toml"), "[simulation]\nduration_s = 0.2\n").unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "first.toml", "--out", "out"]));
+    assert_eq!(metrics(&out_dir)["steps"].as_u64(), Some(200));
 
     // Bad input: untouched.
     std::fs::write(dir.join("bad.toml"), "[simulation]\nduration_s = -1.0\n").unwrap();
     let out = hexadob(dir, &["simulate", "bad.toml", "--out", "out"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(out_dir.join("stale.txt").exists());
+    assert_eq!(metrics(&out_dir)["steps"].as_u64(), Some(200));
 
-    // Success: replaced as a whole.
+    // Success: the earlier run's files replaced.
     std::fs::write(dir.join("ok.toml"), "[simulation]\nduration_s = 0.1\n").unwrap();
     let out = hexadob(dir, &["simulate", "ok.toml", "--out", "out"]);
     assert_ok(&out);
-    assert!(!out_dir.join("stale.txt").exists());
     assert_eq!(metrics(&out_dir)["steps"].as_u64(), Some(100));
     assert!(hidden_entries(dir).is_empty());
 
@@ -462,7 +461,11 @@ fn an_existing_output_is_replaced_only_on_success() {
     std::fs::write(precious.join("thesis.tex"), "keep").unwrap();
     let out = hexadob(dir, &["simulate", "ok.toml", "--out", "precious"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("not replacing"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("precious/thesis.tex was not written by hexadob"),
+        "{}",
+        stderr(&out)
+    );
     assert!(precious.join("thesis.tex").exists());
     let out = hexadob(dir, &["simulate", "ok.toml", "--out", "ok.toml"]);
     assert_eq!(out.status.code(), Some(2));

@@ -3,6 +3,7 @@
 //! robustness figure δ_G of Theorem 9 for its observer bandwidths.
 
 use crate::exit::bad_input;
+use crate::input_file::{read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use crate::presets;
 use crate::report::print;
 use clap::Args;
@@ -43,7 +44,7 @@ fn load(source: &DesignSource) -> anyhow::Result<(Scenario, String)> {
     match (&source.preset, &source.config) {
         (Some(name), _) => Ok((presets::find(name)?.scenario()?, format!("preset {name}"))),
         (None, Some(path)) => {
-            let text = std::fs::read_to_string(path)
+            let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES)
                 .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;
             let scenario = Scenario::from_toml_str(&text)
                 .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;

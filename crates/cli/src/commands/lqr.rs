@@ -9,6 +9,7 @@
 //! not fit, a problem without a stabilising solution) exits with code 2.
 
 use crate::exit::bad_input;
+use crate::input_file::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use crate::report::print;
 use clap::Args;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
@@ -101,7 +102,7 @@ fn render_table(sol: &CareSolution) -> String {
 /// Runs `hexadob lqr`.
 pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
     let path = args.system.display();
-    let text = std::fs::read_to_string(&args.system)
+    let text = read_text_capped(&args.system, SYSTEM_JSON_MAX_BYTES)
         .map_err(|e| bad_input(format!("cannot read {path}: {e}")))?;
     let file: SystemFile =
         serde_json::from_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))?;

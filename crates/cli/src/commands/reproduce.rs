@@ -6,8 +6,9 @@
 //! `entry = "torque"`) and the four tuned presets (`tuned-case{2,3}-*`) in
 //! parallel (rayon; each run is independent and deterministic, results are
 //! collected in list order, so nothing but wall times depends on the number
-//! of threads), and writes into DIR (default `out/reproduce`, built in a
-//! temporary directory and renamed into place):
+//! of threads), and writes into DIR (default `out/reproduce`, checked before
+//! the runs and written as [`crate::out_dir`] describes: only files of
+//! earlier hexadob runs are replaced):
 //!
 //! - `<run>/`: what `hexadob simulate` writes (`timeseries.csv`,
 //!   `metrics.json`, `scenario.toml`, figures); for a run that diverged,
@@ -19,13 +20,13 @@
 //! A divergence is a result (reported, with its time and reason), not a
 //! failure of the command.
 
-use crate::atomic::{write_atomic, write_dir_atomic};
+use crate::atomic::write_atomic;
 use crate::exit::bad_input;
 use crate::figures::{render_png, render_svg};
+use crate::out_dir::{print_summary, OutputDir};
 use crate::output::write_run_files;
 use crate::presets;
 use crate::progress;
-use crate::report::print;
 use crate::reproduce_report::claims::{
     self, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict, VsW, TORQUE_RUN,
 };
@@ -58,10 +59,18 @@ pub enum Only {
 /// Arguments of `hexadob reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    /// Output directory: written completely or not at all. An existing one
-    /// is replaced only if it is empty or holds an earlier report (report.md).
+    /// Output folder, checked before the runs. A new one appears complete or
+    /// not at all; in an existing one only files an earlier hexadob run wrote
+    /// (listed in its .hexadob-manifest.json, unchanged) are replaced, and
+    /// any other content makes the command refuse (see --force).
     #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
     pub out: PathBuf,
+    /// Write into DIR even though it holds files hexadob did not write: they
+    /// are kept untouched, and only hexadob's own files are replaced or
+    /// removed. A file that is not hexadob's is never overwritten: if the run
+    /// would write one of the same name, the command refuses.
+    #[arg(long)]
+    pub force: bool,
     /// Run one half only: the paper's literal design or the tuned design.
     #[arg(long, value_enum, value_name = "HALF")]
     pub only: Option<Only>,
@@ -123,18 +132,18 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
             )));
         }
     }
-    crate::output::check_out_dir(&args.out, "report.md", "reproduce")?;
     let halves: Vec<Half> = match args.only {
         None => vec![Half::Paper, Half::Tuned],
         Some(Only::Paper) => vec![Half::Paper],
         Some(Only::Tuned) => vec![Half::Tuned],
     };
     let jobs = jobs(&halves, args.duration_s)?;
+    let out = OutputDir::prepare(&args.out, "reproduce", args.force)?;
     let progress = Progress::new(jobs.len() + 1);
     let threads = rayon::current_num_threads();
 
-    let mut summary = String::new();
-    write_dir_atomic(&args.out, |tmp| {
+    let summary = (|| {
+        let tmp = out.staging();
         let runs_started = Instant::now();
         let done: Vec<Done> = jobs
             .par_iter()
@@ -173,18 +182,22 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         json.push('\n');
         write("claims.json", json.as_bytes())?;
         progress.set(jobs.len(), 1.0);
-        summary = terminal_summary(&records, &claims_by_half, figures.len());
-        Ok(())
-    })
-    .with_context(|| format!("cannot write the report to {}", args.out.display()))?;
+        anyhow::Ok(terminal_summary(&records, &claims_by_half, figures.len()))
+    })()
+    .and_then(|summary| out.commit().map(|_| summary))
+    .with_context(|| format!("cannot write the report to {}", args.out.display()));
     progress.bar.finish_and_clear();
+    let summary = summary?;
 
-    print(&format!(
+    print_summary(
+        &args.out,
+        &format!(
         "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n\
          total wall time {} s ({threads} threads)\n",
         num(started.elapsed().as_secs_f64()),
         dir = args.out.display(),
-    ))
+    ),
+    )
 }
 
 /// The runs of `halves`, in report order: the paper presets and the

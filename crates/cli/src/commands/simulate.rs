@@ -1,10 +1,11 @@
-//! `hexadob simulate (--preset NAME | SCENARIO.toml) --out DIR`: runs one
-//! scenario and writes its time series, metrics, scenario and figures.
+//! `hexadob simulate (--preset NAME | SCENARIO.toml) --out DIR [--force]`:
+//! runs one scenario and writes its time series, metrics, scenario and
+//! figures, with a copy of each disturbance series file in `series/`.
 
-use crate::atomic::write_dir_atomic;
+use crate::out_dir::{print_summary, OutputDir};
 use crate::output::write_run_files;
 use crate::progress;
-use crate::report::{print, sig4, summary_table};
+use crate::report::{sig4, summary_table};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
@@ -16,44 +17,69 @@ pub struct SimulateArgs {
     /// The scenario.
     #[command(flatten)]
     pub source: ScenarioArgs,
-    /// Output directory: written completely or not at all. An existing one is
-    /// replaced when the run succeeds (only if it is empty or holds an
-    /// earlier run's metrics.json).
+    /// Output folder, checked before the run. A new one appears complete or
+    /// not at all; in an existing one only files an earlier hexadob run wrote
+    /// (listed in its .hexadob-manifest.json, unchanged) are replaced, and
+    /// any other content makes the command refuse (see --force).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into DIR even though it holds files hexadob did not write: they
+    /// are kept untouched, and only hexadob's own files are replaced or
+    /// removed. A file that is not hexadob's is never overwritten: if the run
+    /// would write one of the same name, the command refuses.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `hexadob simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    crate::output::check_out_dir(&args.out, "metrics.json", "simulate")?;
     let loaded = args.source.load()?;
+    let out = OutputDir::prepare(&args.out, "simulate", args.force)?;
     let mut sim = loaded.simulation()?;
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
     let result = sim.run(true, |f| progress::set_fraction(&bar, f));
     bar.finish_and_clear();
     let output = result.map_err(|e| sim_error(e, &loaded.origin))?;
 
-    let mut written = Vec::new();
-    write_dir_atomic(&args.out, |tmp| {
-        written = write_run_files(tmp, &loaded.scenario, &output, &loaded.display_name)?;
-        Ok(())
-    })
+    let (scenario, copies) = loaded.for_run_folder();
+    let written = (|| {
+        let dir = out.staging();
+        let written = write_run_files(dir, &scenario, &output, &loaded.display_name)?;
+        for (rel, bytes) in &copies {
+            let path = dir.join(rel);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)
+                    .with_context(|| format!("cannot create {}", parent.display()))?;
+            }
+            std::fs::write(&path, bytes)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        anyhow::Ok(written)
+    })()
     .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+    out.commit()
+        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
 
-    let names: Vec<String> = written
+    let mut names: Vec<String> = written
         .iter()
         .filter_map(|p| p.file_name())
         .map(|n| n.to_string_lossy().into_owned())
         .collect();
+    if !copies.is_empty() {
+        names.push("series/".to_owned());
+    }
     let simulated_s = output.metrics.steps as f64 / loaded.scenario.controller.rate_hz;
-    print(&format!(
-        "{} ({}): {} s simulated\n{}wrote {}: {} ({} rows in timeseries.csv)\n",
-        loaded.display_name,
-        loaded.origin,
-        sig4(simulated_s),
-        summary_table(&output.metrics),
-        args.out.display(),
-        names.join(", "),
-        output.samples.len(),
-    ))
+    print_summary(
+        &args.out,
+        &format!(
+            "{} ({}): {} s simulated\n{}wrote {}: {} ({} rows in timeseries.csv)\n",
+            loaded.display_name,
+            loaded.origin,
+            sig4(simulated_s),
+            summary_table(&output.metrics),
+            args.out.display(),
+            names.join(", "),
+            output.samples.len(),
+        ),
+    )
 }
