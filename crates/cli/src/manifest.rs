@@ -20,13 +20,15 @@
 //! files (a path may appear twice, with each content), so whatever an
 //! interruption leaves is still recognised as hexadob's.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest as _, Sha256};
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::fmt;
 use std::fs::File;
 use std::io;
-use std::path::{Component, Path};
+use std::path::{Component, Path, PathBuf};
+use std::time::SystemTime;
 
 /// The manifest's file name in an output folder.
 pub const MANIFEST_NAME: &str = ".hexadob-manifest.json";
@@ -105,6 +107,27 @@ fn is_plain_relative(rel: &str) -> bool {
         && rel.split('/').all(|part| !part.is_empty() && part != ".")
 }
 
+/// Size and modification time of a file: tells, within one run, that a
+/// file verified by hash has not changed since.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stamp {
+    bytes: u64,
+    modified: Option<SystemTime>,
+}
+
+impl Stamp {
+    /// The stamp of a file's metadata.
+    pub fn of(meta: &std::fs::Metadata) -> Self {
+        Stamp {
+            bytes: meta.len(),
+            modified: meta.modified().ok(),
+        }
+    }
+}
+
+/// Files (relative paths) verified as hexadob's, with their stamps.
+pub type Stamps = HashMap<String, Stamp>;
+
 /// Size and SHA-256 (lowercase hex) of the file at `path`.
 pub fn hash_file(path: &Path) -> io::Result<(u64, String)> {
     let mut file = File::open(path)?;
@@ -179,24 +202,51 @@ impl Manifest {
     /// error: commands write neither.
     pub fn of_tree(root: &Path, command: &str) -> io::Result<Self> {
         let mut m = Manifest::new(command);
-        walk(root, "", &mut m)?;
+        let mut files = Vec::new();
+        walk(root, "", &mut m.dirs, &mut files)?;
+        m.files = files
+            .into_par_iter()
+            .map(|(rel, path)| {
+                let (bytes, sha256) = hash_file(&path)?;
+                Ok(FileEntry {
+                    path: rel,
+                    bytes,
+                    sha256,
+                })
+            })
+            .collect::<io::Result<_>>()?;
         m.complete = true;
         Ok(m)
     }
 
-    /// True when the file at `path` (whose place in the folder is `rel`) is
-    /// one this manifest lists, unchanged.
-    pub fn owns_file(&self, rel: &str, path: &Path) -> io::Result<bool> {
-        let claims: Vec<&FileEntry> = self.files.iter().filter(|f| f.path == rel).collect();
-        if claims.is_empty() {
-            return Ok(false);
-        }
-        let len = std::fs::symlink_metadata(path)?.len();
-        if !claims.iter().any(|f| f.bytes == len) {
-            return Ok(false);
-        }
-        let (_, sha) = hash_file(path)?;
-        Ok(claims.iter().any(|f| f.bytes == len && f.sha256 == sha))
+    /// The files this manifest lists that are present under `root` as
+    /// regular files with a listed size and SHA-256, with their stamps.
+    /// A file whose stamp equals the one in `known` (verified earlier in the
+    /// same run) is not hashed again. Files are hashed in parallel.
+    pub fn owned_files(&self, root: &Path, known: &Stamps) -> Stamps {
+        let paths: BTreeSet<&str> = self.file_paths();
+        paths
+            .into_par_iter()
+            .filter_map(|rel| {
+                let path = root.join(rel);
+                let meta = std::fs::symlink_metadata(&path).ok()?;
+                if !meta.is_file() {
+                    return None;
+                }
+                let stamp = Stamp::of(&meta);
+                if known.get(rel) == Some(&stamp) {
+                    return Some((rel.to_owned(), stamp));
+                }
+                let claims = || self.files.iter().filter(|f| f.path == rel);
+                if !claims().any(|f| f.bytes == stamp.bytes) {
+                    return None;
+                }
+                let (bytes, sha) = hash_file(&path).ok()?;
+                claims()
+                    .any(|f| f.bytes == bytes && f.sha256 == sha)
+                    .then(|| (rel.to_owned(), stamp))
+            })
+            .collect()
     }
 
     /// True when the manifest lists `rel` as a folder.
@@ -236,7 +286,7 @@ impl Manifest {
 
 /// The entries of `dir` as (name, path), sorted by name; names that are not
 /// UTF-8 are kept (lossily named) so callers can report them.
-pub fn sorted_entries(dir: &Path) -> io::Result<Vec<(String, std::path::PathBuf)>> {
+pub fn sorted_entries(dir: &Path) -> io::Result<Vec<(String, PathBuf)>> {
     let mut v = Vec::new();
     for entry in std::fs::read_dir(dir)? {
         let entry = entry?;
@@ -249,7 +299,14 @@ pub fn sorted_entries(dir: &Path) -> io::Result<Vec<(String, std::path::PathBuf)
     Ok(v)
 }
 
-fn walk(dir: &Path, prefix: &str, m: &mut Manifest) -> io::Result<()> {
+/// Lists the folders (parents first) and files (with their paths) under
+/// `dir`, sorted, skipping the manifest at the top.
+fn walk(
+    dir: &Path,
+    prefix: &str,
+    dirs: &mut Vec<String>,
+    files: &mut Vec<(String, PathBuf)>,
+) -> io::Result<()> {
     for (name, path) in sorted_entries(dir)? {
         if prefix.is_empty() && name == MANIFEST_NAME {
             continue;
@@ -257,15 +314,10 @@ fn walk(dir: &Path, prefix: &str, m: &mut Manifest) -> io::Result<()> {
         let rel = format!("{prefix}{name}");
         let meta = std::fs::symlink_metadata(&path)?;
         if meta.is_dir() {
-            m.dirs.push(rel.clone());
-            walk(&path, &format!("{rel}/"), m)?;
+            dirs.push(rel.clone());
+            walk(&path, &format!("{rel}/"), dirs, files)?;
         } else if meta.is_file() {
-            let (bytes, sha256) = hash_file(&path)?;
-            m.files.push(FileEntry {
-                path: rel,
-                bytes,
-                sha256,
-            });
+            files.push((rel, path));
         } else {
             return Err(io::Error::other(format!(
                 "{}: neither a file nor a folder",
@@ -306,12 +358,24 @@ mod tests {
         );
         std::fs::write(root.join(MANIFEST_NAME), m.to_bytes()).unwrap();
         assert_eq!(Manifest::read(root).unwrap(), Some(m.clone()));
-        assert!(m.owns_file("a.txt", &root.join("a.txt")).unwrap());
+        let owned = m.owned_files(root, &Stamps::new());
+        let mut names: Vec<&String> = owned.keys().collect();
+        names.sort();
+        assert_eq!(names, ["a.txt", "b/c/d.txt"]);
         assert!(m.owns_dir("b/c"));
-        // Same size, other content: no longer hexadob's.
+        // Same size, other content: no longer hexadob's…
         std::fs::write(root.join("a.txt"), b"abd").unwrap();
-        assert!(!m.owns_file("a.txt", &root.join("a.txt")).unwrap());
-        assert!(!m.owns_file("b/c", &root.join("b/c/d.txt")).unwrap());
+        assert!(!m.owned_files(root, &Stamps::new()).contains_key("a.txt"));
+        // …unless the run already verified a file with that stamp.
+        let meta = std::fs::metadata(root.join("a.txt")).unwrap();
+        let known: Stamps = [("a.txt".to_owned(), Stamp::of(&meta))].into();
+        assert!(m.owned_files(root, &known).contains_key("a.txt"));
+        // A folder where a file was listed is not the file.
+        std::fs::remove_file(root.join("b/c/d.txt")).unwrap();
+        std::fs::create_dir(root.join("b/c/d.txt")).unwrap();
+        assert!(!m
+            .owned_files(root, &Stamps::new())
+            .contains_key("b/c/d.txt"));
         assert_eq!(Manifest::read(&root.join("b")).unwrap(), None);
     }
 

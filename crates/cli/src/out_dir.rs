@@ -40,7 +40,7 @@
 
 use crate::atomic::{split_path, sync_dir};
 use crate::exit::bad_input;
-use crate::manifest::{Manifest, MANIFEST_NAME};
+use crate::manifest::{Manifest, Stamps, MANIFEST_NAME};
 use crate::signals;
 use crate::staging;
 use anyhow::{anyhow, Context as _};
@@ -62,6 +62,8 @@ pub struct OutputDir {
     fresh: bool,
     /// Folders `prepare` created above DIR, deepest first.
     created: Vec<PathBuf>,
+    /// DIR's files that `prepare` verified as hexadob's.
+    verified: Stamps,
     committed: bool,
     _registration: signals::Registration,
 }
@@ -149,6 +151,7 @@ fn foreign_entries(
     dir: &Path,
     prefix: &str,
     manifest: Option<&Manifest>,
+    owned: &Stamps,
     found: &mut Vec<String>,
 ) -> io::Result<()> {
     for (name, path) in crate::manifest::sorted_entries(dir)? {
@@ -161,11 +164,8 @@ fn foreign_entries(
         let meta = std::fs::symlink_metadata(&path)?;
         let listed_file = manifest.is_some_and(|m| m.files.iter().any(|f| f.path == rel));
         if meta.is_dir() && manifest.is_some_and(|m| m.owns_dir(&rel)) {
-            foreign_entries(out, &path, &format!("{rel}/"), manifest, found)?;
-        } else if meta.is_file()
-            && listed_file
-            && manifest.is_some_and(|m| m.owns_file(&rel, &path).unwrap_or(false))
-        {
+            foreign_entries(out, &path, &format!("{rel}/"), manifest, owned, found)?;
+        } else if meta.is_file() && owned.contains_key(&rel) {
             continue;
         } else {
             found.push(foreign_text(out, &rel, meta.is_dir(), listed_file));
@@ -232,6 +232,7 @@ impl OutputDir {
                     staging,
                     fresh: true,
                     created,
+                    verified: Stamps::new(),
                     committed: false,
                     _registration: registration,
                 };
@@ -268,17 +269,24 @@ impl OutputDir {
                 )))
             }
         };
+        let verified = manifest
+            .as_ref()
+            .map(|m| m.owned_files(out, &Stamps::new()))
+            .unwrap_or_default();
         let mut foreign = Vec::new();
-        foreign_entries(out, out, "", manifest.as_ref(), &mut foreign)
+        foreign_entries(out, out, "", manifest.as_ref(), &verified, &mut foreign)
             .map_err(|e| at(format!("cannot list the folder: {e}")))?;
         if !force && !foreign.is_empty() {
-            let listed = if manifest.is_some() {
-                format!("listed in {}", shown(out, MANIFEST_NAME))
+            let ours = if manifest.is_some() {
+                format!("those listed, unchanged, in {}", shown(out, MANIFEST_NAME))
             } else {
-                format!("the folder has no {MANIFEST_NAME}")
+                format!(
+                    "the folder has no {MANIFEST_NAME}; output of a hexadob from before \
+                     manifests has none either"
+                )
             };
             return Err(at(format!(
-                "{} ({listed}); a command replaces only files it wrote: move such files \
+                "{}; a command replaces only the files it wrote ({ours}): move other files \
                  away, choose another --out, or add --force to keep them untouched and \
                  replace only hexadob's files",
                 first_and_count(&foreign)
@@ -294,6 +302,7 @@ impl OutputDir {
             staging,
             fresh: false,
             created: Vec::new(),
+            verified,
             committed: false,
             _registration: registration,
         })
@@ -350,17 +359,18 @@ impl OutputDir {
         // With --force an unreadable manifest owns nothing (so nothing is
         // replaced); without it, prepare refused it already.
         let old = Manifest::read(out).ok().flatten();
-        let owns = |rel: &str, path: &Path| {
-            old.as_ref()
-                .is_some_and(|m| m.owns_file(rel, path).unwrap_or(false))
-        };
+        let owned = old
+            .as_ref()
+            .map(|m| m.owned_files(out, &self.verified))
+            .unwrap_or_default();
+        let owns = |rel: &str| owned.contains_key(rel);
         let mut in_the_way = Vec::new();
         let mut replace_by_dir = Vec::new();
         for d in &new.dirs {
             let dest = out.join(d);
             match std::fs::symlink_metadata(&dest) {
                 Ok(meta) if meta.is_dir() => {}
-                Ok(meta) if meta.is_file() && owns(d, &dest) => replace_by_dir.push(dest),
+                Ok(meta) if meta.is_file() && owns(d) => replace_by_dir.push(dest),
                 Ok(_) => in_the_way.push(foreign_text(out, d, false, false)),
                 Err(_) => {}
             }
@@ -368,7 +378,7 @@ impl OutputDir {
         for f in &new.files {
             let dest = out.join(&f.path);
             match std::fs::symlink_metadata(&dest) {
-                Ok(meta) if meta.is_file() && owns(&f.path, &dest) => {}
+                Ok(meta) if meta.is_file() && owns(&f.path) => {}
                 Ok(meta) => {
                     let listed = old
                         .as_ref()
@@ -428,9 +438,8 @@ impl OutputDir {
         if let Some(old) = &old {
             let keep = new.file_paths();
             for f in old.file_paths().difference(&keep) {
-                let path = out.join(f);
-                if owns(f, &path) {
-                    let _ = std::fs::remove_file(&path);
+                if owns(f) {
+                    let _ = std::fs::remove_file(out.join(f));
                 }
             }
             // Folders of the previous run that this one does not use, if

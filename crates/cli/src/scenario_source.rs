@@ -252,3 +252,76 @@ pub fn sim_error(e: SimError, origin: &str) -> anyhow::Error {
         other => bad_input(format!("{origin}: {other}")),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load_file(path: &Path) -> anyhow::Result<LoadedScenario> {
+        ScenarioArgs {
+            preset: None,
+            scenario: Some(path.to_path_buf()),
+        }
+        .load()
+    }
+
+    #[test]
+    fn a_file_named_by_several_entries_is_read_once_and_copied_once() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        std::fs::write(
+            dir.path().join("w.csv"),
+            "t_s,w_phi,w_theta,w_psi\n0,1,2,3\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.path().join("sub/w.csv"),
+            "t_s,w_phi,w_theta,w_psi\n0,4,5,6\n",
+        )
+        .unwrap();
+        let mut toml = String::new();
+        for file in ["w.csv", "./w.csv", "sub/../w.csv", "sub/w.csv"] {
+            toml.push_str(&format!("[[disturbance.series]]\nfile = \"{file}\"\n"));
+        }
+        let path = dir.path().join("s.toml");
+        std::fs::write(&path, toml).unwrap();
+        let loaded = load_file(&path).unwrap();
+        assert_eq!(loaded.series_files.len(), 2);
+        assert_eq!(loaded.series_file_of_entry, [0, 0, 0, 1]);
+        let (scenario, copies) = loaded.for_run_folder();
+        let names: Vec<&str> = copies.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["series/w.csv", "series/w-2.csv"]);
+        let files: Vec<&str> = scenario
+            .disturbance
+            .series
+            .iter()
+            .map(|s| s.file.as_str())
+            .collect();
+        assert_eq!(
+            files,
+            [
+                "series/w.csv",
+                "series/w.csv",
+                "series/w.csv",
+                "series/w-2.csv"
+            ]
+        );
+        assert_eq!(copies[1].1, b"t_s,w_phi,w_theta,w_psi\n0,4,5,6\n");
+    }
+
+    #[test]
+    fn copy_names_are_plain_and_unique() {
+        let taken: BTreeSet<String> = ["a.csv".to_owned(), "a-2.csv".to_owned()].into();
+        assert_eq!(copy_name(Path::new("x/a.csv"), &taken), "a-3.csv");
+        assert_eq!(
+            copy_name(Path::new("..hidden wind.csv"), &taken),
+            "hidden_wind.csv"
+        );
+        assert_eq!(copy_name(Path::new("..."), &taken), "series.csv");
+        assert_eq!(copy_name(Path::new("data"), &BTreeSet::new()), "data");
+        assert_eq!(
+            copy_name(&PathBuf::from("a".repeat(300)), &BTreeSet::new()).len(),
+            100
+        );
+    }
+}
