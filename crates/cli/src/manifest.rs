@@ -4,13 +4,26 @@
 //!
 //! It is how a later run tells its own files, which it may replace, from the
 //! user's, which it never touches: a file is hexadob's only if the manifest
-//! lists its path *and* its size and SHA-256 still match, so a file the user
+//! lists its path *and* it is still the file written, so a file the user
 //! edited after the run counts as the user's.
+//!
+//! A file is identified by its size and modification time to the
+//! nanosecond, which any edit, download or plain copy changes (`cp -a`,
+//! `rsync -a` and `tar` keep them), as make and rsync do; hashing every
+//! output instead would cost about a fifth of `reproduce`'s CPU time (SHA-256
+//! runs at about 100 MB/s per core here, a full report is 146 MB). A time
+//! vouches for a file only if it was at least [`SETTLE_S`] old when the
+//! manifest was written: file systems keep times in ticks (up to 2 s), and
+//! an edit within the tick of the write would keep the time (git's "racy
+//! clean" problem). Files written within that window, or on a file system
+//! without times, are recorded with their SHA-256 instead, and checked by it.
 //!
 //! ```json
 //! { "format": 1, "written_by": "hexadob 0.1.0", "command": "simulate",
 //!   "complete": true, "dirs": ["series"],
-//!   "files": [{ "path": "metrics.json", "bytes": 1834, "sha256": "9f…" }] }
+//!   "files": [{ "path": "timeseries.csv", "bytes": 10299463,
+//!               "modified_unix_ns": 1765900000123456789 },
+//!             { "path": "metrics.json", "bytes": 1834, "sha256": "9f…" }] }
 //! ```
 //!
 //! Paths are relative to DIR, `/`-separated, and made only of plain names
@@ -47,8 +60,14 @@ pub struct FileEntry {
     pub path: String,
     /// Size in bytes.
     pub bytes: u64,
-    /// SHA-256 of the content, lowercase hex.
-    pub sha256: String,
+    /// Modification time when written, in ns since the Unix epoch, if it
+    /// identifies the file (see the module doc).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modified_unix_ns: Option<u64>,
+    /// SHA-256 of the content, lowercase hex, for a file without a time
+    /// that identifies it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sha256: Option<String>,
 }
 
 /// What a command wrote into an output folder.
@@ -112,7 +131,7 @@ fn is_plain_relative(rel: &str) -> bool {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Stamp {
     bytes: u64,
-    modified: Option<SystemTime>,
+    modified_unix_ns: Option<u64>,
 }
 
 impl Stamp {
@@ -120,10 +139,32 @@ impl Stamp {
     pub fn of(meta: &std::fs::Metadata) -> Self {
         Stamp {
             bytes: meta.len(),
-            modified: meta.modified().ok(),
+            modified_unix_ns: meta
+                .modified()
+                .ok()
+                .and_then(|t| t.duration_since(SystemTime::UNIX_EPOCH).ok())
+                .and_then(|d| u64::try_from(d.as_nanos()).ok()),
+        }
+    }
+
+    /// The stamp with its time dropped unless that time is at least
+    /// [`SETTLE_S`] before now (then it can vouch for the content).
+    fn settled(self) -> Self {
+        let now_ns = SystemTime::now()
+            .duration_since(SystemTime::UNIX_EPOCH)
+            .map(|d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX))
+            .unwrap_or(0);
+        let limit_ns = now_ns.saturating_sub(SETTLE_S * 1_000_000_000);
+        Stamp {
+            modified_unix_ns: self.modified_unix_ns.filter(|&t| t <= limit_ns),
+            ..self
         }
     }
 }
+
+/// How old a modification time must be, when a file is hashed, for the
+/// time to vouch for the content later (see the module doc).
+pub const SETTLE_S: u64 = 2;
 
 /// Files (relative paths) verified as hexadob's, with their stamps.
 pub type Stamps = HashMap<String, Stamp>;
@@ -196,8 +237,9 @@ impl Manifest {
         Self::parse(&bytes).map(Some)
     }
 
-    /// The complete manifest of everything under `root` (files hashed,
-    /// folders listed parents first), except `root/MANIFEST_NAME`.
+    /// The complete manifest of everything under `root` (folders listed
+    /// parents first), except `root/MANIFEST_NAME`; files written in the
+    /// last [`SETTLE_S`] are hashed, in parallel.
     /// Anything but files and folders (a symbolic link, a socket) is an
     /// error: commands write neither.
     pub fn of_tree(root: &Path, command: &str) -> io::Result<Self> {
@@ -207,10 +249,18 @@ impl Manifest {
         m.files = files
             .into_par_iter()
             .map(|(rel, path)| {
-                let (bytes, sha256) = hash_file(&path)?;
+                let stamp = Stamp::of(&std::fs::symlink_metadata(&path)?).settled();
+                let (bytes, sha256) = match stamp.modified_unix_ns {
+                    Some(_) => (stamp.bytes, None),
+                    None => {
+                        let (bytes, sha) = hash_file(&path)?;
+                        (bytes, Some(sha))
+                    }
+                };
                 Ok(FileEntry {
                     path: rel,
                     bytes,
+                    modified_unix_ns: stamp.modified_unix_ns,
                     sha256,
                 })
             })
@@ -220,9 +270,10 @@ impl Manifest {
     }
 
     /// The files this manifest lists that are present under `root` as
-    /// regular files with a listed size and SHA-256, with their stamps.
-    /// A file whose stamp equals the one in `known` (verified earlier in the
-    /// same run) is not hashed again. Files are hashed in parallel.
+    /// regular files and still the ones written (the listed size and time,
+    /// or the listed size and SHA-256), with their stamps. A file whose
+    /// stamp equals the one in `known` (verified earlier in the same run) is
+    /// not hashed again. Files are hashed in parallel.
     pub fn owned_files(&self, root: &Path, known: &Stamps) -> Stamps {
         let paths: BTreeSet<&str> = self.file_paths();
         paths
@@ -241,10 +292,20 @@ impl Manifest {
                 if !claims().any(|f| f.bytes == stamp.bytes) {
                     return None;
                 }
+                if stamp.modified_unix_ns.is_some()
+                    && claims().any(|f| {
+                        f.bytes == stamp.bytes && f.modified_unix_ns == stamp.modified_unix_ns
+                    })
+                {
+                    return Some((rel.to_owned(), stamp.settled()));
+                }
+                if !claims().any(|f| f.bytes == stamp.bytes && f.sha256.is_some()) {
+                    return None;
+                }
                 let (bytes, sha) = hash_file(&path).ok()?;
                 claims()
-                    .any(|f| f.bytes == bytes && f.sha256 == sha)
-                    .then(|| (rel.to_owned(), stamp))
+                    .any(|f| f.bytes == bytes && f.sha256.as_deref() == Some(sha.as_str()))
+                    .then(|| (rel.to_owned(), stamp.settled()))
             })
             .collect()
     }
@@ -347,15 +408,17 @@ mod tests {
             m.file_paths().into_iter().collect::<Vec<_>>(),
             ["a.txt", "b/c/d.txt"]
         );
-        // SHA-256 of "abc" (FIPS 180-2, appendix B.1) and of "".
+        // Just written, so hashed: SHA-256 of "abc" (FIPS 180-2, appendix
+        // B.1) and of "".
         assert_eq!(
-            m.files[0].sha256,
-            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+            m.files[0].sha256.as_deref(),
+            Some("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad")
         );
         assert_eq!(
-            m.files[1].sha256,
-            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"
+            m.files[1].sha256.as_deref(),
+            Some("e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855")
         );
+        assert_eq!(m.files[0].modified_unix_ns, None);
         std::fs::write(root.join(MANIFEST_NAME), m.to_bytes()).unwrap();
         assert_eq!(Manifest::read(root).unwrap(), Some(m.clone()));
         let owned = m.owned_files(root, &Stamps::new());
@@ -380,6 +443,47 @@ mod tests {
     }
 
     #[test]
+    fn a_settled_time_identifies_the_file_and_a_fresh_one_is_hashed() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        let path = root.join("a.txt");
+        let set_time = |t: SystemTime| {
+            File::options()
+                .write(true)
+                .open(&path)
+                .unwrap()
+                .set_modified(t)
+                .unwrap()
+        };
+        // Written an hour ago: identified by size and time, not hashed.
+        let old = SystemTime::now() - std::time::Duration::from_secs(3600);
+        std::fs::write(&path, b"abc").unwrap();
+        set_time(old);
+        let m = Manifest::of_tree(root, "simulate").unwrap();
+        assert!(m.files[0].modified_unix_ns.is_some());
+        assert_eq!(m.files[0].sha256, None);
+        assert!(m.owned_files(root, &Stamps::new()).contains_key("a.txt"));
+        // Any edit sets a new time: no longer hexadob's, even with the
+        // same size and content.
+        std::fs::write(&path, b"abd").unwrap();
+        assert!(m.owned_files(root, &Stamps::new()).is_empty());
+        std::fs::write(&path, b"abc").unwrap();
+        assert!(m.owned_files(root, &Stamps::new()).is_empty());
+        // Its time restored (cp -a, rsync -a): hexadob's again.
+        set_time(old);
+        assert!(m.owned_files(root, &Stamps::new()).contains_key("a.txt"));
+        // A file hashed because it was fresh is recognised by its content
+        // whatever its time.
+        std::fs::write(&path, b"xyz").unwrap();
+        let fresh = Manifest::of_tree(root, "simulate").unwrap();
+        assert!(fresh.files[0].sha256.is_some());
+        set_time(old);
+        assert!(fresh
+            .owned_files(root, &Stamps::new())
+            .contains_key("a.txt"));
+    }
+
+    #[test]
     fn manifests_naming_paths_outside_the_folder_are_refused() {
         let mut m = Manifest::new("simulate");
         for bad in [
@@ -394,7 +498,8 @@ mod tests {
             m.files = vec![FileEntry {
                 path: bad.into(),
                 bytes: 0,
-                sha256: String::new(),
+                modified_unix_ns: None,
+                sha256: None,
             }];
             let err = Manifest::parse(&m.to_bytes()).unwrap_err();
             assert!(err.to_string().contains("not a plain path"), "{bad}: {err}");
@@ -415,7 +520,8 @@ mod tests {
         let entry = |sha: &str| FileEntry {
             path: "a".into(),
             bytes: 1,
-            sha256: sha.into(),
+            modified_unix_ns: None,
+            sha256: Some(sha.into()),
         };
         let mut old = Manifest::new("simulate");
         old.files = vec![entry("1")];
