@@ -91,14 +91,20 @@ fn manifest_files(dir: &Path) -> Vec<String> {
 
 // ---- 1. Only hexadob's own files are replaced ----------------------------
 
-#[test]
-fn simulate_refuses_a_folder_with_user_files_and_keeps_every_file() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
+/// `dir/run`: a 0.1 s simulation (of `dir/ok.toml`) with the user's
+/// `analysis.md` and `mydata/raw.csv` added.
+fn run_with_user_files(dir: &Path) {
     scenario(dir, "ok.toml", 0.1);
     assert_code(&hexadob(dir, &["simulate", "ok.toml", "--out", "run"]), 0);
     write(&dir.join("run/analysis.md"), "my notes");
     write(&dir.join("run/mydata/raw.csv"), "1,2,3");
+}
+
+#[test]
+fn simulate_refuses_a_folder_with_user_files_and_keeps_every_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    run_with_user_files(dir);
     let before = tree(&dir.join("run"));
 
     scenario(dir, "other.toml", 0.2);
@@ -118,10 +124,7 @@ fn simulate_refuses_a_folder_with_user_files_and_keeps_every_file() {
 fn force_keeps_user_files_and_replaces_only_hexadobs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    scenario(dir, "ok.toml", 0.1);
-    assert_code(&hexadob(dir, &["simulate", "ok.toml", "--out", "run"]), 0);
-    write(&dir.join("run/analysis.md"), "my notes");
-    write(&dir.join("run/mydata/raw.csv"), "1,2,3");
+    run_with_user_files(dir);
 
     scenario(dir, "other.toml", 0.2);
     let out = hexadob(dir, &["simulate", "other.toml", "--out", "run", "--force"]);
