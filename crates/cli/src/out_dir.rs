@@ -211,8 +211,10 @@ impl OutputDir {
                 if std::fs::symlink_metadata(out).is_ok() {
                     return Err(at("is a symbolic link to nothing; not replacing it".into()));
                 }
-                let created = create_parents(&parent).map_err(|e| at(format!("{e:#}")))?;
                 staging::tidy(&parent, &sibling_prefix);
+                // Signals wait until what is created here is registered.
+                let mut hold = signals::hold();
+                let created = create_parents(&parent).map_err(|e| at(format!("{e:#}")))?;
                 let staging = staging::create(&parent, &sibling_prefix, command);
                 let staging = match staging {
                     Ok(s) => s,
@@ -224,7 +226,8 @@ impl OutputDir {
                         )));
                     }
                 };
-                let registration = signals::register(staging.clone(), created.clone());
+                let registration = hold.register(staging.clone(), created.clone());
+                drop(hold);
                 let dir = OutputDir {
                     out: out.to_path_buf(),
                     command,
@@ -292,9 +295,11 @@ impl OutputDir {
                 first_and_count(&foreign)
             )));
         }
+        let mut hold = signals::hold();
         let staging = staging::create(out, staging::INSIDE_PREFIX, command)
             .map_err(|e| at(format!("cannot write in the folder: {e}")))?;
-        let registration = signals::register(staging.clone(), Vec::new());
+        let registration = hold.register(staging.clone(), Vec::new());
+        drop(hold);
         Ok(OutputDir {
             out: out.to_path_buf(),
             command,

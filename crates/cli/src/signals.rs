@@ -3,7 +3,7 @@
 //!
 //! [`install`] starts one thread that waits for those signals (signal-hook's
 //! iterator: the signal handler itself only wakes the thread, so the cleanup
-//! runs as ordinary code). Output in progress is [`register`]ed: a temporary
+//! runs as ordinary code). Output in progress is registered: a temporary
 //! folder removed as a whole and folders the run created for it, removed if
 //! empty, deepest first. On a signal the thread takes the registry's lock,
 //! removes everything registered, says so on stderr and exits with 128 + the
@@ -59,30 +59,39 @@ impl Drop for Registration {
     }
 }
 
-/// Registers `tree` (removed with its content) and `empty_dirs` (removed if
-/// empty, in the order given) for removal should a signal end the process
-/// before the returned registration is dropped.
-pub fn register(tree: PathBuf, empty_dirs: Vec<PathBuf>) -> Registration {
-    let mut registry = lock();
-    let id = registry.next_id;
-    registry.next_id += 1;
-    registry.entries.push(Entry {
-        id,
-        tree,
-        empty_dirs,
-    });
-    Registration { id }
+impl Registry {
+    fn register(&mut self, tree: PathBuf, empty_dirs: Vec<PathBuf>) -> Registration {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.entries.push(Entry {
+            id,
+            tree,
+            empty_dirs,
+        });
+        Registration { id }
+    }
 }
 
-/// A critical section: signals wait until it is dropped. Do not register or
-/// drop a [`Registration`] while holding it (the lock is not reentrant).
+/// A critical section: signals wait until it is dropped. Create what is to
+/// be registered inside one, so no signal falls between its creation and
+/// its registration. Do not drop a [`Registration`] while holding it (the
+/// lock is not reentrant).
 pub struct Hold {
-    _guard: MutexGuard<'static, Registry>,
+    guard: MutexGuard<'static, Registry>,
+}
+
+impl Hold {
+    /// Registers `tree` (removed with its content) and `empty_dirs`
+    /// (removed if empty, in the order given) for removal should a signal
+    /// end the process before the returned registration is dropped.
+    pub fn register(&mut self, tree: PathBuf, empty_dirs: Vec<PathBuf>) -> Registration {
+        self.guard.register(tree, empty_dirs)
+    }
 }
 
 /// Enters a critical section (see [`Hold`]).
 pub fn hold() -> Hold {
-    Hold { _guard: lock() }
+    Hold { guard: lock() }
 }
 
 /// Removes `tree` even while other threads still write into it: files they
@@ -198,7 +207,9 @@ mod tests {
     #[test]
     fn a_dropped_registration_is_forgotten() {
         let path = PathBuf::from("/nonexistent/registration-test");
-        let r = register(path.clone(), Vec::new());
+        let mut hold = hold();
+        let r = hold.register(path.clone(), Vec::new());
+        drop(hold);
         assert!(lock().entries.iter().any(|e| e.tree == path));
         drop(r);
         assert!(!lock().entries.iter().any(|e| e.tree == path));
