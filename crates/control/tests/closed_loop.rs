@@ -4,34 +4,13 @@
 //! total disturbance of eq. 26 and that compensating it (eq. 18) shrinks the
 //! tracking error, and the flags of the step.
 
-use hexadob_control::attitude::euler_rate_matrix;
+mod common;
+
+use common::{settings, v_nominal, with_mixer, LinearPlant};
 use hexadob_control::{
-    Attitude, AttitudeController, ControllerSettings, FeedbackLaw, Measurement, MixerLimits,
-    PidGains, Reference, RotorGeometry,
+    Attitude, AttitudeController, ControllerSettings, FeedbackLaw, Measurement, Reference,
 };
-use nalgebra::{SMatrix, Vector3};
-
-fn v_nominal() -> Vector3<f64> {
-    // Table 1: d b / Jxx, d b / Jyy, k / Jzz.
-    Vector3::new(
-        0.275 * 2.8625e-7 / 0.0358,
-        0.275 * 2.8625e-7 / 0.0357,
-        4.4212e-10 / 0.0728,
-    )
-}
-
-fn gain() -> SMatrix<f64, 3, 9> {
-    PidGains::pole_placement(&v_nominal(), &Vector3::new(4.0, 4.0, 2.0))
-        .unwrap()
-        .to_gain_matrix()
-}
-
-fn settings(observer: bool) -> ControllerSettings<f64> {
-    let mut s = ControllerSettings::hexarotor_default(v_nominal(), gain());
-    s.observer.enabled = observer;
-    s.observer.g_obs_rad_s = Vector3::new(40.0, 40.0, 40.0);
-    s
-}
+use nalgebra::Vector3;
 
 struct Run {
     max_err_late: Vector3<f64>,
@@ -41,9 +20,8 @@ struct Run {
 
 /// Runs 10 s at 1 kHz with disturbance w(t) in input units.
 fn run(observer: bool) -> Run {
-    let v_true = v_nominal() * 1.9;
+    let mut plant = LinearPlant::new(v_nominal() * 1.9);
     let mut c = AttitudeController::new(settings(observer)).unwrap();
-    let (mut eta, mut eta_dot) = (Vector3::zeros(), Vector3::<f64>::zeros());
     let h = 1e-3;
     let mut max_err_late: Vector3<f64> = Vector3::zeros();
     let mut max_est_err_late: Vector3<f64> = Vector3::zeros();
@@ -55,19 +33,15 @@ fn run(observer: bool) -> Run {
             -2.0e4 + 1.5e4 * (0.8 * t + 1.0).sin(),
             1.0e6 * (0.5 * t).sin(),
         );
-        let (wm, _) = euler_rate_matrix(&eta, 0.1);
-        let omega = wm.try_inverse().unwrap() * eta_dot;
-        let m = Measurement {
-            attitude: Attitude::Euler { eta_rad: eta },
-            omega_b_rad_s: omega,
-        };
-        let cmd = c.step(&m, &Reference::hold(Vector3::zeros(), 5.2e7), h);
+        let cmd = c.step(
+            &plant.measure(),
+            &Reference::hold(Vector3::zeros(), 5.2e7),
+            h,
+        );
         // Exact step of the double integrator with u + w held.
-        let acc = v_true.component_mul(&(cmd.u_applied + w));
+        let acc = plant.step(&cmd.u_applied, &w, h);
         // Eq. 26: the true total disturbance, Delta = (V^N)^-1 x1_ddot - u.
         let delta = acc.component_div(&v_nominal()) - cmd.u_applied;
-        eta += eta_dot * h + acc * (h * h / 2.0);
-        eta_dot += acc * h;
         if t >= 5.0 {
             for i in 0..3 {
                 max_err_late[i] = max_err_late[i].max(cmd.state.x1[i].abs());
@@ -245,19 +219,6 @@ fn quaternion_and_euler_measurements_give_the_same_command() {
         1e-3,
     );
     assert!((ca.u - cb.u).norm() < 1e-9 * ca.u.norm());
-}
-
-/// The observer-based controller with the eq. 9 mixer and rotor speed limits.
-fn with_mixer(speed_min_rad_s: f64, speed_max_rad_s: f64) -> ControllerSettings<f64> {
-    let mut s = settings(true);
-    s.mixer = Some((
-        RotorGeometry::hexarotor_eq9(),
-        MixerLimits {
-            speed_min_rad_s,
-            speed_max_rad_s,
-        },
-    ));
-    s
 }
 
 #[test]

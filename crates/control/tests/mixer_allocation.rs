@@ -10,11 +10,15 @@ const W_MIN: f64 = 1200.0;
 const W_MAX: f64 = 4200.0;
 
 fn mixer() -> Mixer<f64> {
+    mixer_between(W_MIN, W_MAX)
+}
+
+fn mixer_between(speed_min_rad_s: f64, speed_max_rad_s: f64) -> Mixer<f64> {
     Mixer::new(
         &RotorGeometry::hexarotor_eq9(),
         MixerLimits {
-            speed_min_rad_s: W_MIN,
-            speed_max_rad_s: W_MAX,
+            speed_min_rad_s,
+            speed_max_rad_s,
         },
     )
     .unwrap()
@@ -98,4 +102,79 @@ proptest! {
         prop_assert!(a.u[0] * roll >= -1e-6 * roll.abs() * 1e8 && a.u[0].abs() <= roll.abs() * (1.0 + 1e-9) + 1.0);
         prop_assert!(a.u[1] * pitch >= -1e-6 * pitch.abs() * 1e8 && a.u[1].abs() <= pitch.abs() * (1.0 + 1e-9) + 1.0);
     }
+}
+
+/// Relative closeness for the hand-worked cases (M⁺ is formed by inversion).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * b.abs().max(1.0e6)
+}
+
+/// Hand-worked: ω ∈ [1000, 4000] rad/s, so ω² ∈ [1e6, 1.6e7], and a pure roll
+/// input u_φ = 3e6. M⁺ = Mᵀ·diag(1/6, 1/3, 1/3, 1/6), so the torque part is
+/// t = u_φ·(−½, −1, −½, ½, 1, ½)/3 = (−0.5, −1, −0.5, 0.5, 1, 0.5)·10⁶ and
+/// each rotor gets tᵢ + c/6. Rotor 2 (t = −10⁶) sets c ≥ 6·(10⁶ + 10⁶) =
+/// 1.2e7, rotor 5 (t = 10⁶) sets c ≤ 6·(1.6e7 − 10⁶) = 9e7: a request
+/// outside [1.2e7, 9e7] goes to the nearer end, the torque is kept.
+#[test]
+fn collective_goes_to_the_nearest_feasible_value() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let u = Vector3::new(3.0e6, 0.0, 0.0);
+    let t = [-0.5e6, -1.0e6, -0.5e6, 0.5e6, 1.0e6, 0.5e6];
+    // (request, delivered collective, rotors whose plain M⁺ demand is outside)
+    for (u_t, c, bits) in [
+        // All at 4000 rad/s: demand t + 1.6e7 exceeds 1.6e7 on rotors 4, 5, 6.
+        (6.0 * 4000.0f64.powi(2), 9.0e7, 0b111_000),
+        // All at 1000 rad/s: demand t + 1e6 is below 1e6 on rotors 1, 2, 3.
+        (6.0 * 1000.0f64.powi(2), 1.2e7, 0b000_111),
+        // Inside the interval: untouched.
+        (5.0e7, 5.0e7, 0),
+    ] {
+        let a = mx.allocate(u_t, &u);
+        assert!(
+            close(a.u_t, c),
+            "request {u_t}: collective {} not {c}",
+            a.u_t
+        );
+        assert_eq!(a.thrust_limited, c != u_t, "request {u_t}");
+        assert!(!a.yaw_limited && !a.roll_pitch_limited, "request {u_t}");
+        assert_eq!(
+            a.saturated_rotors, bits,
+            "request {u_t}: {:06b}",
+            a.saturated_rotors
+        );
+        for (i, (w, ti)) in a.omega_sq.iter().zip(t).enumerate() {
+            assert!(
+                close(*w, ti + c / 6.0),
+                "request {u_t}, rotor {}: {w} vs {}",
+                i + 1,
+                ti + c / 6.0
+            );
+        }
+        assert!((a.u - u).norm() <= 1e-12 * u.norm());
+    }
+}
+
+/// Hand-worked: u_φ = 3.3e6 gives rotor 5 t = 1.1e6, rotors 4 and 6 0.55e6.
+/// At the collective 9e7 (1.5e7 per rotor) only rotor 5's demand, 1.61e7,
+/// is above 1.6e7: exactly bit 4 is set, and the collective drops to
+/// 6·(1.6e7 − 1.1e6) = 8.94e7, which puts rotor 5 exactly at its limit.
+#[test]
+fn only_the_rotors_that_saturate_are_flagged() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let a = mx.allocate(9.0e7, &Vector3::new(3.3e6, 0.0, 0.0));
+    assert_eq!(a.saturated_rotors, 1 << 4, "{:06b}", a.saturated_rotors);
+    assert!(a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited);
+    assert!(close(a.u_t, 8.94e7), "{}", a.u_t);
+    assert!(close(a.omega_sq[4], 1.6e7), "{}", a.omega_sq[4]);
+    // Yaw alone on top of it: the spin signs (+, −, +, −, +, −) push rotors
+    // 1, 3, 5 up and 2, 4, 6 down by u_ψ/6; at u_ψ = 6e5 the collective can
+    // still absorb it (rotor 5 at 1.1e6 + 1e5, rotor 2 at −1.1e6 − 1e5), and only
+    // rotor 5 is above its limit at the requested collective.
+    let a = mx.allocate(9.0e7, &Vector3::new(3.3e6, 0.0, 6.0e5));
+    assert_eq!(a.saturated_rotors, 1 << 4, "{:06b}", a.saturated_rotors);
+    assert!(close(a.u_t, 6.0 * (1.6e7 - 1.2e6)), "{}", a.u_t);
+    // Every rotor below its lower limit: all six bits.
+    let a = mx.allocate(0.0, &Vector3::zeros());
+    assert_eq!(a.saturated_rotors, 0b111_111);
+    assert!(close(a.u_t, 6.0e6));
 }

@@ -185,3 +185,39 @@ fn f32_flight_code_tracks_like_f64() {
         );
     }
 }
+
+#[test]
+fn zero_observer_start_kicks_by_g_squared_x1_over_v_and_bumpless_does_not() {
+    // Case 3's observer on Case 1's initial attitude (−1°, 1°, 0°): with
+    // q1 = q2 = 0 the first estimate is Δ̂ = g²·(x1 − q2)/V^N = g²·x1(0)/V^N
+    // (eq. 30), and u carries −Δ̂ (eq. 33); the bumpless start gives Δ̂ = 0.
+    let mut s = preset(CASE3_HOVER);
+    s.simulation.initial_attitude_deg = [-1.0, 1.0, 0.0];
+    s.simulation.duration_s = 0.2;
+    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Bumpless;
+    let bumpless = run(&s);
+    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Zero;
+    let zero = run(&s);
+    let g = s.controller.observer_bandwidth_rad_s;
+    let v = s.vehicle.v_diag();
+    let (b0, z0) = (&bumpless.samples[0], &zero.samples[0]);
+    assert_eq!(b0.delta_hat, [0.0; 3]);
+    for i in 0..3 {
+        let x1 = z0.err_deg[i].to_radians();
+        let kick = g[i] * g[i] * x1 / v[i];
+        assert!(
+            (z0.delta_hat[i] - kick).abs() <= 1e-12 * kick.abs(),
+            "axis {i}: Δ̂(0) = {} vs g²·x1/V^N = {kick}",
+            z0.delta_hat[i]
+        );
+        // Same u_LQR at the first sample; the zero start adds u_dist = −Δ̂.
+        let du = z0.u[i] - b0.u[i];
+        assert!(
+            (du + kick).abs() <= 1e-9 * kick.abs().max(1.0),
+            "axis {i}: {du} vs {}",
+            -kick
+        );
+    }
+    // The kick is large against the bumpless start's first input on roll and pitch.
+    assert!(z0.delta_hat[0].abs() > 10.0 * b0.u[0].abs());
+}
