@@ -1,15 +1,10 @@
 //! `hexadob design`: the LQR of a scenario and δ_G, run through the real binary.
 
 use nalgebra::{SMatrix, Vector3};
-use std::process::Command;
 
-fn hexadob(args: &[&str], dir: &std::path::Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("binary runs")
-}
+mod common;
+
+use common::hexadob;
 
 fn matrix<const R: usize, const C: usize>(v: &serde_json::Value) -> SMatrix<f64, R, C> {
     SMatrix::from_fn(|i, j| v[i][j].as_f64().expect("number"))
@@ -19,8 +14,8 @@ fn matrix<const R: usize, const C: usize>(v: &serde_json::Value) -> SMatrix<f64,
 fn json_design_is_consistent_with_eq23_and_eq24() {
     let dir = tempfile::tempdir().unwrap();
     let out = hexadob(
-        &["design", "--preset", "paper-case3-hover", "--json"],
         dir.path(),
+        &["design", "--preset", "paper-case3-hover", "--json"],
     );
     assert!(
         out.status.success(),
@@ -87,7 +82,7 @@ fn json_design_is_consistent_with_eq23_and_eq24() {
 #[test]
 fn wider_observer_bandwidths_give_a_smaller_delta_g() {
     let dir = tempfile::tempdir().unwrap();
-    let preset = hexadob(&["presets", "show", "paper-case3-hover"], dir.path());
+    let preset = hexadob(dir.path(), &["presets", "show", "paper-case3-hover"]);
     let text = String::from_utf8(preset.stdout).unwrap();
     let wide = text.replace(
         "observer_bandwidth_rad_s = [1.0, 2.0, 5.0]",
@@ -97,7 +92,7 @@ fn wider_observer_bandwidths_give_a_smaller_delta_g() {
     std::fs::write(dir.path().join("narrow.toml"), &text).unwrap();
     std::fs::write(dir.path().join("wide.toml"), &wide).unwrap();
     let dg = |file: &str| {
-        let out = hexadob(&["design", "--config", file, "--json"], dir.path());
+        let out = hexadob(dir.path(), &["design", "--config", file, "--json"]);
         assert!(
             out.status.success(),
             "{}",
@@ -144,7 +139,7 @@ fn bad_design_input_exits_2_with_the_reason() {
             "cannot be used",
         ),
     ] {
-        let out = hexadob(&args, dir.path());
+        let out = hexadob(dir.path(), &args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");

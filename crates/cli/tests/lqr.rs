@@ -1,23 +1,17 @@
 //! `hexadob lqr --system FILE.json [--json]`, run through the real binary in a temporary
 //! directory: numbers against closed forms, and the exit codes of bad input.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn hexadob(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("binary runs")
-}
+use common::hexadob;
+use std::path::Path;
 
 fn write(dir: &Path, name: &str, content: &str) {
     std::fs::write(dir.join(name), content).expect("write system file");
 }
 
 fn json_run(dir: &Path, file: &str) -> serde_json::Value {
-    let out = hexadob(&["lqr", "--system", file, "--json"], dir);
+    let out = hexadob(dir, &["lqr", "--system", file, "--json"]);
     assert!(
         out.status.success(),
         "exit {:?}: {}",
@@ -93,7 +87,7 @@ fn table_output_is_readable() {
         "di.json",
         r#"{"a": [[0, 1], [0, 0]], "b": [[0], [1]], "q": [[1, 0], [0, 2]], "r": [[1]]}"#,
     );
-    let out = hexadob(&["lqr", "--system", "di.json"], dir.path());
+    let out = hexadob(dir.path(), &["lqr", "--system", "di.json"]);
     assert!(
         out.status.success(),
         "{}",
@@ -114,7 +108,7 @@ fn table_output_is_readable() {
 
 fn bad(dir: &Path, file: &str, content: &str, expect: &str) {
     write(dir, file, content);
-    let out = hexadob(&["lqr", "--system", file], dir);
+    let out = hexadob(dir, &["lqr", "--system", file]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{file}: stderr {err}");
     assert!(err.contains(expect), "{file}: expected {expect:?} in {err}");
@@ -175,7 +169,7 @@ fn bad_input_exits_with_code_2_and_says_why() {
         "is empty",
     );
     // A file that does not exist.
-    let out = hexadob(&["lqr", "--system", "nowhere.json"], d);
+    let out = hexadob(d, &["lqr", "--system", "nowhere.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read nowhere.json"));
 }

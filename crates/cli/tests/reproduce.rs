@@ -9,7 +9,11 @@ use hexadob_sim::scenario::{ActuatorModel, ReferenceKind};
 use hexadob_sim::{Entry, Metrics, Scenario, Simulation};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+
+use common::hexadob_env;
 
 // The documented criteria (report "Criteria of the claims"; claims.json "criteria").
 const TRACK_BOUND_DEG: f64 = 0.1;
@@ -45,15 +49,6 @@ const AXIS_KEYS: [&str; 6] = [
     "delta_rms",
     "max_abs_u",
 ];
-
-fn hexadob(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hexadob"));
-    cmd.args(args);
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    cmd.output().expect("cannot run hexadob")
-}
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
@@ -483,6 +478,7 @@ fn check_report(out: &Path, names: &[&str], quick: bool) {
     assert_eq!(c["estimate_tolerance"].as_f64(), Some(ESTIMATE_TOLERANCE));
     assert_eq!(c["improvement_factor"].as_f64(), Some(IMPROVEMENT_FACTOR));
     assert_eq!(c["rotors_inside_min"].as_f64(), Some(ROTORS_INSIDE_MIN));
+    assert_eq!(c["payoff_factor"].as_f64(), Some(PAYOFF_FACTOR));
     for (i, b) in PAPER_BOUNDS_DEG.iter().enumerate() {
         assert_eq!(c["paper_bounds_deg"][i].as_f64(), Some(*b));
     }
@@ -531,7 +527,8 @@ fn out_dir(tmp: &tempfile::TempDir, name: &str) -> PathBuf {
 fn reproduce_writes_a_consistent_report() {
     let tmp = tempfile::tempdir().unwrap();
     let out = out_dir(&tmp, "nested/out");
-    let run = hexadob(
+    let run = hexadob_env(
+        tmp.path(),
         &[
             "reproduce",
             "--duration-s",
@@ -562,7 +559,8 @@ fn reproduce_writes_a_consistent_report() {
     assert_eq!(siblings, vec![std::ffi::OsString::from("out")]);
 
     // A second run replaces the report in place.
-    let again = hexadob(
+    let again = hexadob_env(
+        tmp.path(),
         &[
             "reproduce",
             "--duration-s",
@@ -585,7 +583,8 @@ fn results_do_not_depend_on_the_number_of_threads() {
     let mut outs = Vec::new();
     for threads in ["1", "3"] {
         let out = out_dir(&tmp, &format!("t{threads}"));
-        let run = hexadob(
+        let run = hexadob_env(
+            tmp.path(),
             &[
                 "reproduce",
                 "--only",
@@ -644,7 +643,7 @@ fn bad_input_is_refused_before_anything_runs() {
     ] {
         let mut args = bad.clone();
         args.extend(["--out", out.to_str().unwrap()]);
-        let run = hexadob(&args, &[]);
+        let run = hexadob_env(tmp.path(), &args, &[]);
         assert_code(&run, 2);
         assert!(!text(&run.stderr).contains("panicked"), "{args:?}");
         assert!(!out.exists(), "{args:?} wrote output");
@@ -652,7 +651,8 @@ fn bad_input_is_refused_before_anything_runs() {
     // A directory that is not an earlier report is never replaced.
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("notes.txt"), b"mine").unwrap();
-    let run = hexadob(
+    let run = hexadob_env(
+        tmp.path(),
         &[
             "reproduce",
             "--duration-s",

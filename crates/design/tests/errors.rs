@@ -243,23 +243,36 @@ fn no_convergence() {
         "{e:?}"
     );
     assert!(e.to_string().contains("matrix sign function"), "{e}");
-    // A residual demanded below what is reachable without refinement.
-    let settings = CareSettings {
+    // A residual demanded below what is reachable without refinement: the
+    // residual the sign function alone reaches, halved, must be refused.
+    let unrefined = CareSettings {
         max_newton_iterations: 0,
-        accept_residual: 1e-300,
         ..CareSettings::default()
     };
-    let e = solve_care(
-        &a,
-        &m(2, 1, &[0.0, 1.0]),
-        &i2(),
-        &m(1, 1, &[1.0]),
-        &settings,
+    let (a, b) = (m(2, 2, &[0.3, 1.7, -0.9, 0.2]), m(2, 1, &[0.4, 1.3]));
+    let (q, r) = (m(2, 2, &[1.1, 0.0, 0.0, 2.7]), m(1, 1, &[0.7]));
+    let reached = solve_care(&a, &b, &q, &r, &unrefined)
+        .expect("solvable without refinement")
+        .diagnostics
+        .relative_residual;
+    assert!(reached > 0.0, "a residual of exactly 0 cannot be undercut");
+    let settings = CareSettings {
+        accept_residual: reached / 2.0,
+        ..unrefined
+    };
+    let e = solve_care(&a, &b, &q, &r, &settings).expect_err("residual above the accepted one");
+    assert!(
+        matches!(e, DesignError::NoConvergence { iterations: 0, .. }),
+        "{e:?}"
     );
-    if let Err(e) = e {
-        assert!(matches!(e, DesignError::NoConvergence { .. }), "{e:?}");
-        assert!(e.to_string().contains("relative residual"), "{e}");
-    }
+    let text = e.to_string();
+    assert!(
+        text.contains(&format!(
+            "the relative residual is {reached:e}, above the accepted {:e}",
+            reached / 2.0
+        )),
+        "{text}"
+    );
 }
 
 #[test]

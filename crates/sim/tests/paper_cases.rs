@@ -167,19 +167,34 @@ fn halving_the_plant_step_shrinks_the_change_at_rk4_order() {
     );
 }
 
+/// The f32 flight code's command is within 2·10⁻⁵ of the f64 one relative
+/// to |u| (`control/tests/closed_loop.rs`, `f32_and_f64_controllers_agree`).
+/// In the closed loop that rounding is an input error of 2·10⁻⁵·|u| beside
+/// the residual disturbance (1 − G)·Δ that sets the ultimate bound, and with
+/// the observer compensating |u| ≈ |Δ|: the bound moves by at most
+/// 2·10⁻⁵/|1 − G(jω)|, ω the frequency of w (eq. 48) on that axis. For g =
+/// (1, 2, 5) rad/s that is 1.7·10⁻⁵, 2.2·10⁻⁵ and 1.0·10⁻⁴ (measured:
+/// 1.3·10⁻⁵, 4.7·10⁻⁶, 3.7·10⁻⁶).
 #[test]
 fn f32_flight_code_tracks_like_f64() {
+    const F32_COMMAND_REL: f64 = 2e-5;
     let mut s = preset(CASE3_HOVER);
     s.simulation.duration_s = 10.0;
     s.simulation.settle_time_s = Some(5.0);
     let a = run(&s).metrics;
     s.controller.precision = hexadob_sim::scenario::Precision::F32;
     let b = run(&s).metrics;
-    for (x, y) in a.axes.as_array().iter().zip(b.axes.as_array()) {
+    let g = s.controller.observer_bandwidth_rad_s;
+    let omega = s.disturbance.sine[0].frequency_rad_s;
+    for (i, (x, y)) in a.axes.as_array().iter().zip(b.axes.as_array()).enumerate() {
+        let (w, g) = (omega[i], g[i]);
+        // |1 − G(jω)| for G = g²/(s + g)² (eq. 29).
+        let residual = w * (w * w + 4.0 * g * g).sqrt() / (w * w + g * g);
+        let tolerance = F32_COMMAND_REL / residual;
         let rel = (x.ultimate_bound_deg - y.ultimate_bound_deg).abs() / x.ultimate_bound_deg;
         assert!(
-            rel < 0.05,
-            "f32 vs f64 bound: {} vs {}",
+            rel < tolerance,
+            "axis {i}: f32 vs f64 bound {} vs {} deg: {rel:e} apart, above {tolerance:e}",
             x.ultimate_bound_deg,
             y.ultimate_bound_deg
         );

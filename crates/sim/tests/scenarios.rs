@@ -73,58 +73,102 @@ fn error_of(text: &str) -> String {
     }
 }
 
+/// The TOML layer names the position, the key and the reason; validation
+/// names the field path, the reason and the value. Each case lists the parts
+/// its message must contain (the whole message where it is one line).
 #[test]
 fn bad_scenarios_name_the_field_and_the_reason() {
-    let cases = [
-        ("[vehicle]\nmass_kg = 1.5\nwingspan_m = 2.0\n", "wingspan_m"),
-        ("[controller]\nkind = \"lqr\"\nq = 3\n", "q"),
+    let cases: [(&str, &[&str]); 15] = [
+        (
+            "[vehicle]\nmass_kg = 1.5\nwingspan_m = 2.0\n",
+            &[
+                "scenario: TOML parse error at line 3, column 1",
+                "unknown field `wingspan_m`, expected one of `mass_kg`,",
+            ],
+        ),
+        (
+            "[controller]\nkind = \"lqr\"\nq = 3\n",
+            &[
+                "scenario: TOML parse error at line 3, column 1",
+                "unknown field `q`, expected one of `kind`, `q_diag`,",
+            ],
+        ),
         (
             "[vehicle]\ninertia_kg_m2 = [0.03, -0.1, 0.07]\n",
-            "vehicle.inertia_kg_m2[1]",
+            &["vehicle.inertia_kg_m2[1] must be positive and finite, got -0.1"],
         ),
-        ("[vehicle]\nmass_kg = nan\n", "vehicle.mass_kg"),
-        ("[simulation]\nduration_s = 0.0\n", "simulation.duration_s"),
+        (
+            "[vehicle]\nmass_kg = nan\n",
+            &["vehicle.mass_kg must be positive and finite, got NaN"],
+        ),
+        (
+            "[simulation]\nduration_s = 0.0\n",
+            &["simulation.duration_s must be positive and finite, got 0"],
+        ),
         (
             "[reference]\nkind = \"hover\"\nattitude_deg = [0.0, 90.0, 0.0]\n",
-            "reference.attitude_deg[1]",
+            &["reference.attitude_deg[1] asks for a pitch of 90 deg, at or beyond the 80 deg limit"],
         ),
         (
             "[reference]\nkind = \"square\"\namplitude_deg = [20.0, 85.0, 30.0]\n",
-            "reference.amplitude_deg[1]",
+            &["reference.amplitude_deg[1] asks for a pitch of 85 deg, at or beyond the 80 deg limit"],
         ),
         (
             "[controller]\nr_diag = [1000.0, 0.0, 1000.0]\n",
-            "controller.r_diag[1]",
+            &["controller.r_diag[1] must be positive and finite (r is positive definite), got 0"],
         ),
-        ("[controller]\nkind = \"mpc\"\n", "kind"),
+        (
+            "[controller]\nkind = \"mpc\"\n",
+            &[
+                "scenario: TOML parse error at line 2, column 8",
+                "unknown variant `mpc`, expected one of `lqr`, `lqr+dob`, `pid`",
+            ],
+        ),
         (
             "[simulation]\nduration_s = 1.0\nplant_steps_per_control = 0\n",
-            "plant_steps_per_control",
+            &["simulation.plant_steps_per_control must be between 1 and 1000, got 0"],
         ),
         (
             "[actuators]\nmodel = \"rotors\"\nspeed_max_rad_s = 2000.0\n",
-            "actuators.speed_max_rad_s",
+            &["actuators.speed_max_rad_s the rotor range [0, 2000] rad/s must contain the hover speed 2946.5 rad/s"],
         ),
         (
             "[uncertainty]\ninput_gain_scale = [1.9, -1.0, 1.9]\n",
-            "uncertainty.input_gain_scale[1]",
+            &["uncertainty.input_gain_scale[1] must be positive and finite, got -1"],
         ),
         (
             "[sensors]\ngyro_noise_std_rad_s = [0.0, -0.1, 0.0]\n",
-            "sensors.gyro_noise_std_rad_s[1]",
+            &["sensors.gyro_noise_std_rad_s[1] must be non-negative and finite, got -0.1"],
         ),
         (
             "[[disturbance.sine]]\namplitude = [1.0, 1.0]\nfrequency_rad_s = [1.0, 1.0, 1.0]\n",
-            "amplitude",
+            &[
+                "scenario: TOML parse error at line 2, column 13",
+                "amplitude = [1.0, 1.0]",
+                "invalid length 2, expected an array of length 3",
+            ],
         ),
-        ("name = \"x\"\n[simulation\n", "scenario"),
+        (
+            "name = \"x\"\n[simulation\n",
+            &[
+                "scenario: TOML parse error at line 2, column 12",
+                "unclosed table, expected `]`",
+            ],
+        ),
     ];
-    for (text, field) in cases {
+    for (text, parts) in cases {
         let e = error_of(text);
-        assert!(
-            e.contains(field),
-            "error for\n{text}\ndoes not name `{field}`: {e}"
-        );
+        for part in parts {
+            assert!(
+                e.contains(part),
+                "error for\n{text}\ndoes not say `{part}`:\n{e}"
+            );
+        }
+        // A one-line message is exactly what the case lists.
+        if !e.contains('\n') {
+            assert_eq!(parts.len(), 1, "{e}");
+            assert!(e.starts_with(parts[0]), "{e}");
+        }
     }
 }
 

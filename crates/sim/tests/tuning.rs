@@ -648,3 +648,48 @@ fn tuned_observer_pays_off_in_the_aggressive_mission() {
     assert!(a3[0].ultimate_bound_deg < 0.2 && a3[1].ultimate_bound_deg < 0.25);
     assert!(a3[2].ultimate_bound_deg < 0.8);
 }
+
+/// |1 − G(jω)| for G = g²/(s + g)² (eq. 29): the share of a disturbance at
+/// ω that the observer leaves.
+fn residual_of_g(omega_rad_s: f64, g_rad_s: f64) -> f64 {
+    let (w, g) = (omega_rad_s, g_rad_s);
+    w * (w * w + 4.0 * g * g).sqrt() / (w * w + g * g)
+}
+
+/// The physics behind the payoff, not today's numbers: with the sensors
+/// perfect and the gust off, what is left of the tuned Case 3's error is
+/// eq. 48's sine passed by 1 − G(jω) (eq. 29), so halving g on one axis
+/// multiplies that axis' ultimate bound by |1 − G(jω; g/2)| / |1 − G(jω; g)|,
+/// about 2 for g ≫ ω. The rotors' 30 ms lag and the loop's own response at
+/// ω shift that a little (measured 1.951, 1.972, 1.941 against 1.998,
+/// 1.996, 1.980): within 5 %.
+#[test]
+fn observer_bound_follows_one_minus_g_of_eq29() {
+    let mut base = shortened(&parse(CASE3_HOVER), 12.0, 6.0);
+    base.sensors = hexadob_sim::SensorSettings::default();
+    base.disturbance.gust.clear();
+    let g = base.controller.observer_bandwidth_rad_s;
+    let omega = base.disturbance.sine[0].frequency_rad_s;
+    let bound = |axis: usize, g_axis: f64| {
+        let mut s = base.clone();
+        s.controller.observer_bandwidth_rad_s[axis] = g_axis;
+        let m = Simulation::new(&s, &[])
+            .unwrap()
+            .run(false, |_| {})
+            .unwrap()
+            .metrics;
+        rotors_inside_limits(&m);
+        m.axes.as_array()[axis].ultimate_bound_deg
+    };
+    for axis in 0..3 {
+        let measured = bound(axis, g[axis] / 2.0) / bound(axis, g[axis]);
+        let predicted =
+            residual_of_g(omega[axis], g[axis] / 2.0) / residual_of_g(omega[axis], g[axis]);
+        println!("axis {axis}: bound ratio {measured:.4}, 1 − G predicts {predicted:.4}");
+        assert!(
+            (measured / predicted - 1.0).abs() < 0.05,
+            "axis {axis}: halving g = {} rad/s multiplies the bound by {measured}, eq. 29 predicts {predicted}",
+            g[axis]
+        );
+    }
+}

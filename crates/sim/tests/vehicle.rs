@@ -1,19 +1,20 @@
 //! Vehicle parameters (Table 1) and the rotor-to-torque map (eqs. 5–11).
 
 use approx::assert_relative_eq;
+use hexadob_control::mixer::effectiveness;
+use hexadob_control::RotorGeometry;
 use hexadob_sim::vehicle::{attitude_input_rad2_s2, VehicleParams, VehicleScales};
 use hexadob_sim::SimError;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
-/// Eq. 10 written out again, independently of the library.
+/// Eq. 10 independently of this crate: rows 2–4 of the flight code's
+/// effectiveness matrix, which it derives from the rotor angles of eq. 9
+/// (its own tests hold it to eq. 10 written out).
 fn eq10(w: &[f64; 6]) -> Vector3<f64> {
-    let s3 = 3.0_f64.sqrt();
-    Vector3::new(
-        (w[4] - w[1]) + (w[5] + w[3] - w[2] - w[0]) / 2.0,
-        (w[0] + w[5] - w[3] - w[2]) * s3 / 2.0,
-        w[0] - w[1] + w[2] - w[3] + w[4] - w[5],
-    )
+    let m = effectiveness(&RotorGeometry::<f64>::hexarotor_eq9());
+    let v = m * nalgebra::SVector::<f64, 6>::from_column_slice(w);
+    Vector3::new(v[1], v[2], v[3])
 }
 
 proptest! {

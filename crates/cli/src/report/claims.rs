@@ -1043,6 +1043,9 @@ pub fn criteria_text() -> Vec<String> {
 }
 
 #[cfg(test)]
+mod verdict_tests;
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use hexadob_sim::AxisMetrics;

@@ -836,6 +836,7 @@ pub fn claims_json(claims_by_half: &[(Half, Vec<Claim>)]) -> serde_json::Value {
             "estimate_tolerance": claims::ESTIMATE_TOLERANCE,
             "improvement_factor": claims::IMPROVEMENT_FACTOR,
             "rotors_inside_min": claims::ROTORS_INSIDE_MIN,
+            "payoff_factor": claims::PAYOFF_FACTOR,
         },
         "claims": list,
     })

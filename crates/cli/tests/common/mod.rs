@@ -7,9 +7,15 @@ use std::process::{Command, Output};
 
 /// Runs the `hexadob` binary in `cwd` with `args`.
 pub fn hexadob(cwd: &Path, args: &[&str]) -> Output {
+    hexadob_env(cwd, args, &[])
+}
+
+/// Runs the `hexadob` binary in `cwd` with `args` and the extra environment variables `env`.
+pub fn hexadob_env(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hexadob"))
         .current_dir(cwd)
         .args(args)
+        .envs(env.iter().copied())
         .output()
         .expect("cannot run hexadob")
 }
