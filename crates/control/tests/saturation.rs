@@ -112,14 +112,17 @@ fn integral_is_frozen_exactly_while_the_mixer_limits_torque() {
             if let Some(p) = previous {
                 let moved = integrated(&p.state.x3, &p.state.x1, &limit);
                 let f = p.flags;
-                if f.torque_limited() && freeze {
+                // Torque-limited: yaw reduced, or roll and pitch scaled.
+                let torque_limited_step = f.yaw_limited || f.roll_pitch_limited;
+                assert_eq!(f.torque_limited(), torque_limited_step);
+                if torque_limited_step && freeze {
                     assert_eq!(cmd.state.x3, p.state.x3, "step {k}: x3 moved under {f:?}");
                     // Counted where integrating would have changed x3.
                     frozen += usize::from(moved != p.state.x3);
                 } else {
                     assert_eq!(cmd.state.x3, moved, "step {k}: x3 frozen under {f:?}");
                 }
-                if f.torque_limited() {
+                if torque_limited_step {
                     torque_limited += 1;
                 } else if f.thrust_limited {
                     thrust_only += 1;
