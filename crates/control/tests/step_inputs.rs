@@ -40,6 +40,11 @@ fn assert_held(m: &Measurement<f64>, r: &Reference<f64>, what: &str) {
     let held = *c.step(m, r, 1e-3);
     assert!(held.flags.invalid_input, "{what} was accepted");
     assert!(!held.flags.is_nominal(), "{what}: flags say nominal");
+    assert!(!held.flags.invalid_dt, "{what}: the step size was fine");
+    // With a bad step size as well, both are flagged.
+    let (mut c, _) = started();
+    let both = c.step(m, r, f64::NAN).flags;
+    assert!(both.invalid_input && both.invalid_dt, "{what}: {both:?}");
     assert_eq!(held.u, good.u, "{what}: the last command is not held");
     assert_eq!(
         c.observer().state(),
@@ -199,4 +204,31 @@ fn reset_and_accessors_report_the_controller_state() {
     c.reset_prefilter(r0, rd0);
     let cmd = *c.step(&m, &r, 1e-3);
     assert_eq!((cmd.reference.r_rad, cmd.reference.r_dot_rad_s), (r0, rd0));
+}
+
+#[test]
+fn integral_clamp_is_flagged_from_the_step_that_sees_x3_at_its_limit() {
+    let mut s = settings(false);
+    s.integral_limit_rad_s = Vector3::repeat(1e-3);
+    let mut c = AttitudeController::new(s).unwrap();
+    let m = Measurement {
+        attitude: Attitude::Euler {
+            eta_rad: Vector3::new(0.15, 0.0, 0.0),
+        },
+        omega_b_rad_s: Vector3::zeros(),
+    };
+    let r = Reference::Trajectory {
+        r_rad: Vector3::zeros(),
+        r_dot_rad_s: Vector3::zeros(),
+        u_t: U_T,
+    };
+    // x3 grows by h·x1 = 1.5e-4 a step: clamped to its limit 1e-3 by the
+    // 7th integration, which the 8th step (k = 7) sees.
+    for k in 0..20 {
+        let cmd = *c.step(&m, &r, 1e-3);
+        let at_limit = cmd.state.x3[0] >= 1e-3;
+        assert_eq!(cmd.flags.integral_clamped, at_limit, "step {k}: {cmd:?}");
+        assert_eq!(at_limit, k >= 7, "step {k}: x3 = {}", cmd.state.x3[0]);
+        assert!(cmd.state.x3[0] <= 1e-3);
+    }
 }

@@ -1050,7 +1050,7 @@ mod tests {
     use super::*;
     use hexadob_sim::AxisMetrics;
 
-    fn facts(name: &str, bound: [f64; 3], rms: [f64; 3]) -> RunFacts {
+    pub(super) fn facts(name: &str, bound: [f64; 3], rms: [f64; 3]) -> RunFacts {
         let mut metrics = Metrics::default();
         for (i, a) in [
             &mut metrics.axes.phi,

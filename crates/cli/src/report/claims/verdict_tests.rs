@@ -3,7 +3,6 @@
 //! payoff criterion, so that a verdict stuck on one answer fails.
 
 use super::*;
-use hexadob_sim::AxisMetrics;
 
 /// One run's facts with the same numbers on every axis, except `bound`.
 struct Spec {
@@ -17,44 +16,24 @@ struct Spec {
 }
 
 fn facts(name: &str, s: &Spec) -> RunFacts {
-    let mut metrics = Metrics::default();
-    for (i, a) in [
-        &mut metrics.axes.phi,
-        &mut metrics.axes.theta,
-        &mut metrics.axes.psi,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        *a = AxisMetrics {
-            ultimate_bound_deg: s.bound[i],
-            rms_err_deg: s.rms,
-            dob_estimate_rms: 10.0 * s.estimate,
-            delta_rms: 10.0,
-            ..AxisMetrics::default()
-        };
+    let mut run = super::tests::facts(name, s.bound, [s.rms; 3]);
+    if let Outcome::Completed { metrics, vs_w } = &mut run.outcome {
+        for a in [
+            &mut metrics.axes.phi,
+            &mut metrics.axes.theta,
+            &mut metrics.axes.psi,
+        ] {
+            a.dob_estimate_rms = a.delta_rms * s.estimate;
+        }
+        metrics.rotor_limit_fraction = s.rotor_limit_fraction;
+        *vs_w = Some(VsW {
+            scale: [1.0; 3],
+            rms_dhat_minus_w: [100.0 * s.vs_w; 3],
+            rms_w: [100.0; 3],
+            rms_smoothed_diff: [0.0; 3],
+        });
     }
-    metrics.rotor_limit_fraction = s.rotor_limit_fraction;
-    let mut scenario = Scenario::default();
-    if name.contains("aggressive") {
-        scenario.reference.kind = ReferenceKind::Square;
-    }
-    if name.contains("case1-hover") {
-        scenario.simulation.initial_attitude_deg = [-1.0, 1.0, 0.0];
-    }
-    RunFacts {
-        name: name.into(),
-        scenario,
-        outcome: Outcome::Completed {
-            metrics,
-            vs_w: Some(VsW {
-                scale: [1.0; 3],
-                rms_dhat_minus_w: [100.0 * s.vs_w; 3],
-                rms_w: [100.0; 3],
-                rms_smoothed_diff: [0.0; 3],
-            }),
-        },
-    }
+    run
 }
 
 /// Tracks well: below the paper's bounds, rms 0.05° (< 1 % of 20°).
