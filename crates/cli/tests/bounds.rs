@@ -379,9 +379,10 @@ fn negative_numbers_reach_validation() {
 }
 
 #[test]
-fn a_twenty_megabyte_line_gives_a_short_message() {
+fn a_line_of_nearly_a_megabyte_gives_a_short_message() {
     let dir = tempfile::tempdir().unwrap();
-    let text = format!("name = \"{}\"\nunknown_key = 1\n", "x".repeat(20_000_000));
+    // Just under the 1 MiB cap on scenario files, so the parser sees it.
+    let text = format!("name = \"{}\"\nunknown_key = 1\n", "x".repeat(1_000_000));
     std::fs::write(dir.path().join("huge.toml"), text).unwrap();
     let out = run_with_deadline(
         dir.path(),
@@ -391,7 +392,7 @@ fn a_twenty_megabyte_line_gives_a_short_message() {
     let err = expect(&out, 2, "unknown field `unknown_key`");
     assert!(err.len() < 4000, "{} bytes of stderr", err.len());
     // A value of the line itself is quoted shortened.
-    let text = format!("[controller]\nkind = \"{}\"\n", "y".repeat(20_000_000));
+    let text = format!("[controller]\nkind = \"{}\"\n", "y".repeat(1_000_000));
     std::fs::write(dir.path().join("kind.toml"), text).unwrap();
     let out = run_with_deadline(
         dir.path(),
@@ -399,6 +400,16 @@ fn a_twenty_megabyte_line_gives_a_short_message() {
         DEADLINE,
     );
     let err = expect(&out, 2, "bytes omitted");
+    assert!(err.len() < 4000, "{} bytes of stderr", err.len());
+    // Beyond the cap the file is not read at all.
+    let text = format!("name = \"{}\"\n", "z".repeat(20_000_000));
+    std::fs::write(dir.path().join("over.toml"), text).unwrap();
+    let out = run_with_deadline(
+        dir.path(),
+        &["simulate", "over.toml", "--out", "o"],
+        DEADLINE,
+    );
+    let err = expect(&out, 2, "larger than the 1 MiB limit");
     assert!(err.len() < 4000, "{} bytes of stderr", err.len());
 }
 

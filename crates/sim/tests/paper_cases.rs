@@ -167,21 +167,72 @@ fn halving_the_plant_step_shrinks_the_change_at_rk4_order() {
     );
 }
 
+/// The f32 flight code's command is within 2·10⁻⁵ of the f64 one relative
+/// to |u| (`control/tests/closed_loop.rs`, `f32_and_f64_controllers_agree`).
+/// In the closed loop that rounding is an input error of 2·10⁻⁵·|u| beside
+/// the residual disturbance (1 − G)·Δ that sets the ultimate bound, and with
+/// the observer compensating |u| ≈ |Δ|: the bound moves by at most
+/// 2·10⁻⁵/|1 − G(jω)|, ω the frequency of w (eq. 48) on that axis. For g =
+/// (1, 2, 5) rad/s that is 1.7·10⁻⁵, 2.2·10⁻⁵ and 1.0·10⁻⁴ (measured:
+/// 1.3·10⁻⁵, 4.7·10⁻⁶, 3.7·10⁻⁶).
 #[test]
 fn f32_flight_code_tracks_like_f64() {
+    const F32_COMMAND_REL: f64 = 2e-5;
     let mut s = preset(CASE3_HOVER);
     s.simulation.duration_s = 10.0;
     s.simulation.settle_time_s = Some(5.0);
     let a = run(&s).metrics;
     s.controller.precision = hexadob_sim::scenario::Precision::F32;
     let b = run(&s).metrics;
-    for (x, y) in a.axes.as_array().iter().zip(b.axes.as_array()) {
+    let g = s.controller.observer_bandwidth_rad_s;
+    let omega = s.disturbance.sine[0].frequency_rad_s;
+    for (i, (x, y)) in a.axes.as_array().iter().zip(b.axes.as_array()).enumerate() {
+        let (w, g) = (omega[i], g[i]);
+        // |1 − G(jω)| for G = g²/(s + g)² (eq. 29).
+        let residual = w * (w * w + 4.0 * g * g).sqrt() / (w * w + g * g);
+        let tolerance = F32_COMMAND_REL / residual;
         let rel = (x.ultimate_bound_deg - y.ultimate_bound_deg).abs() / x.ultimate_bound_deg;
         assert!(
-            rel < 0.05,
-            "f32 vs f64 bound: {} vs {}",
+            rel < tolerance,
+            "axis {i}: f32 vs f64 bound {} vs {} deg: {rel:e} apart, above {tolerance:e}",
             x.ultimate_bound_deg,
             y.ultimate_bound_deg
         );
     }
+}
+
+#[test]
+fn zero_observer_start_kicks_by_g_squared_x1_over_v_and_bumpless_does_not() {
+    // Case 3's observer on Case 1's initial attitude (−1°, 1°, 0°): with
+    // q1 = q2 = 0 the first estimate is Δ̂ = g²·(x1 − q2)/V^N = g²·x1(0)/V^N
+    // (eq. 30), and u carries −Δ̂ (eq. 33); the bumpless start gives Δ̂ = 0.
+    let mut s = preset(CASE3_HOVER);
+    s.simulation.initial_attitude_deg = [-1.0, 1.0, 0.0];
+    s.simulation.duration_s = 0.2;
+    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Bumpless;
+    let bumpless = run(&s);
+    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Zero;
+    let zero = run(&s);
+    let g = s.controller.observer_bandwidth_rad_s;
+    let v = s.vehicle.v_diag();
+    let (b0, z0) = (&bumpless.samples[0], &zero.samples[0]);
+    assert_eq!(b0.delta_hat, [0.0; 3]);
+    for i in 0..3 {
+        let x1 = z0.err_deg[i].to_radians();
+        let kick = g[i] * g[i] * x1 / v[i];
+        assert!(
+            (z0.delta_hat[i] - kick).abs() <= 1e-12 * kick.abs(),
+            "axis {i}: Δ̂(0) = {} vs g²·x1/V^N = {kick}",
+            z0.delta_hat[i]
+        );
+        // Same u_LQR at the first sample; the zero start adds u_dist = −Δ̂.
+        let du = z0.u[i] - b0.u[i];
+        assert!(
+            (du + kick).abs() <= 1e-9 * kick.abs().max(1.0),
+            "axis {i}: {du} vs {}",
+            -kick
+        );
+    }
+    // The kick is large against the bumpless start's first input on roll and pitch.
+    assert!(z0.delta_hat[0].abs() > 10.0 * b0.u[0].abs());
 }

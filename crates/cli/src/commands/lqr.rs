@@ -10,6 +10,7 @@
 //! outside the range of double precision) exits with code 2.
 
 use crate::exit::bad_input;
+use crate::input_file::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use crate::report::print;
 use clap::Args;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
@@ -103,7 +104,7 @@ fn render_table(sol: &CareSolution) -> String {
 /// Runs `hexadob lqr`.
 pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
     let path = args.system.display();
-    let text = std::fs::read_to_string(&args.system)
+    let text = read_text_capped(&args.system, SYSTEM_JSON_MAX_BYTES)
         .map_err(|e| bad_input(format!("cannot read {path}: {e}")))?;
     // The parser's message can quote a value of the file: at most a few lines of it.
     let file: SystemFile = serde_json::from_str(&text).map_err(|e| {

@@ -1,10 +1,11 @@
-//! `hexadob simulate (--preset NAME | SCENARIO.toml) --out DIR`: runs one
-//! scenario and writes its time series, metrics, scenario and figures.
+//! `hexadob simulate (--preset NAME | SCENARIO.toml) --out DIR [--force]`:
+//! runs one scenario and writes its time series, metrics, scenario and
+//! figures, with a copy of each disturbance series file in `series/`.
 
-use crate::atomic::write_dir_atomic;
+use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
-use crate::report::{print, sig4, summary_table};
+use crate::report::{sig4, summary_table};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
@@ -17,71 +18,84 @@ pub struct SimulateArgs {
     /// The scenario.
     #[command(flatten)]
     pub source: ScenarioArgs,
-    /// Output directory: written completely or not at all. An existing one is
-    /// replaced when the run succeeds (only if it is empty or holds an
-    /// earlier run's metrics.json).
+    /// Output folder, checked before the run. A new one appears complete or
+    /// not at all; in an existing one only files an earlier hexadob run wrote
+    /// (listed in its .hexadob-manifest.json, unchanged) are replaced, and
+    /// any other content makes the command refuse (see --force).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into DIR even though it holds files hexadob did not write: they
+    /// are kept untouched, and only hexadob's own files are replaced or
+    /// removed. A file that is not hexadob's is never overwritten: if the run
+    /// would write one of the same name, the command refuses.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `hexadob simulate`.
 ///
 /// The run happens inside the output folder being built: `timeseries.csv` is
 /// written row by row as the simulation goes (memory flat in the run's
-/// length), then `metrics.json`, `scenario.toml` and the figures. A failed run
-/// leaves nothing behind.
+/// length), then `metrics.json`, `scenario.toml`, the series copies and the
+/// figures. A failed run leaves nothing behind.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    crate::output::check_out_dir(&args.out, "metrics.json", "simulate")?;
     let loaded = args.source.load()?;
+    let out = OutputDir::prepare(&args.out, "simulate", args.force)?;
     let mut sim = loaded.simulation()?;
     let rotors_modelled = sim.rotors_modelled();
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
-    let mut written = Vec::new();
-    let mut outcome = None;
-    // A failure of the run itself is reported as such, not as one of writing the folder.
-    let mut run_failure = None;
-    let result = write_dir_atomic(&args.out, |tmp| {
-        let mut recorder = RunRecorder::create(&tmp.join("timeseries.csv"), rotors_modelled)?;
-        let summary = match sim.run_with(&mut recorder, |f| progress::set_fraction(&bar, f)) {
-            Ok(summary) => summary,
-            Err(SimError::Recording { source, .. }) => {
-                return Err(anyhow::anyhow!(
-                    "cannot write timeseries.csv: {}",
-                    source.inner()
-                ))
-            }
-            Err(e) => {
-                run_failure = Some(sim_error(e, &loaded.origin));
-                anyhow::bail!("the run failed");
-            }
-        };
+    let dir = out.staging();
+    let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), rotors_modelled)
+        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+    let result = sim.run_with(&mut recorder, |f| progress::set_fraction(&bar, f));
+    bar.finish_and_clear();
+    let summary = match result {
+        Ok(summary) => summary,
+        Err(SimError::Recording { source, .. }) => {
+            return Err(anyhow::anyhow!(
+                "cannot write the results to {}: cannot write timeseries.csv: {}",
+                args.out.display(),
+                source.inner()
+            ))
+        }
+        Err(e) => return Err(sim_error(e, &loaded.origin)),
+    };
+
+    let (scenario, copies) = loaded.for_run_folder();
+    let (written, reduced) = (|| {
         let (csv, figures) = recorder.finish()?;
-        written.push(csv);
+        let mut written = vec![csv];
         written.extend(write_run_files(
-            tmp,
-            &loaded.scenario,
+            dir,
+            &scenario,
             &summary.metrics,
             &figures,
             rotors_modelled,
             &loaded.display_name,
         )?);
-        outcome = Some((summary, figures.is_reduced()));
-        Ok(())
-    });
-    bar.finish_and_clear();
-    if let Some(failure) = run_failure {
-        return Err(failure);
-    }
-    result.with_context(|| format!("cannot write the results to {}", args.out.display()))?;
-    let Some((summary, reduced)) = outcome else {
-        anyhow::bail!("the run produced no output");
-    };
+        for (rel, bytes) in &copies {
+            let path = dir.join(rel);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)
+                    .with_context(|| format!("cannot create {}", parent.display()))?;
+            }
+            std::fs::write(&path, bytes)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        anyhow::Ok((written, figures.is_reduced()))
+    })()
+    .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+    out.commit()
+        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
 
-    let names: Vec<String> = written
+    let mut names: Vec<String> = written
         .iter()
         .filter_map(|p| p.file_name())
         .map(|n| n.to_string_lossy().into_owned())
         .collect();
+    if !copies.is_empty() {
+        names.push("series/".to_owned());
+    }
     let metrics = &summary.metrics;
     let simulated_s = metrics.steps as f64 / loaded.scenario.controller.rate_hz;
     let mut notes = String::new();
@@ -99,14 +113,17 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             crate::trace_buffer::MIN_BUCKETS
         ));
     }
-    print(&format!(
-        "{} ({}): {} s simulated\n{}{notes}wrote {}: {} ({} rows in timeseries.csv)\n",
-        loaded.display_name,
-        loaded.origin,
-        sig4(simulated_s),
-        summary_table(metrics),
-        args.out.display(),
-        names.join(", "),
-        summary.recorded,
-    ))
+    print_summary(
+        &args.out,
+        &format!(
+            "{} ({}): {} s simulated\n{}{notes}wrote {}: {} ({} rows in timeseries.csv)\n",
+            loaded.display_name,
+            loaded.origin,
+            sig4(simulated_s),
+            summary_table(metrics),
+            args.out.display(),
+            names.join(", "),
+            summary.recorded,
+        ),
+    )
 }
