@@ -28,6 +28,7 @@ mod run_figures;
 mod scenario_source;
 mod signals;
 mod staging;
+mod trace_buffer;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -117,6 +117,9 @@ struct SeriesFile {
 /// distinct file once. Returns the distinct files and, per entry, the index
 /// of its file. Errors name the scenario (`origin`), the entry, the file,
 /// the limit passed and, for bad data, the line.
+/// The series' tables and the gusts' together must fit the budget of
+/// [`hexadob_sim::disturbance::MAX_TABLE_BYTES`]: checked after each entry, so
+/// that loading stops at the first one beyond it.
 fn load_series(
     scenario: &Scenario,
     base: &Path,
@@ -126,6 +129,7 @@ fn load_series(
     let mut index_of: HashMap<PathBuf, usize> = HashMap::new();
     let mut of_entry = Vec::new();
     let mut total_bytes: u64 = 0;
+    let mut table_bytes: u64 = 0;
     for (i, spec) in scenario.disturbance.series.iter().enumerate() {
         let path = base.join(&spec.file);
         let field = format!("{origin}: disturbance.series[{i}].file");
@@ -161,6 +165,16 @@ fn load_series(
                 size_text(SERIES_CSV_TOTAL_MAX_BYTES)
             )));
         }
+        table_bytes += files[k].series.table_bytes();
+        scenario
+            .disturbance
+            .check_table_budget(scenario.horizon_s(), table_bytes)
+            .map_err(|e| {
+                bad_input(format!(
+                    "{origin}: with disturbance.series[{i}] ({}): {e}",
+                    files[k].path.display()
+                ))
+            })?;
         of_entry.push(k);
     }
     Ok((files, of_entry))
@@ -244,11 +258,18 @@ impl LoadedScenario {
     }
 }
 
-/// A simulator error as a CLI error prefixed with `origin`: a divergence is
-/// a failed run (exit 1), anything else is a problem with the input (exit 2).
+/// A simulator error as a CLI error prefixed with `origin`: a divergence, a
+/// run whose samples the controller rejected, or a failure to record the
+/// samples is a failed run (exit 1), anything else is a problem with the
+/// input (exit 2).
 pub fn sim_error(e: SimError, origin: &str) -> anyhow::Error {
     match e {
-        SimError::Diverged { .. } => anyhow::anyhow!("{origin}: {e}"),
+        SimError::Diverged { .. } | SimError::InputRejected { .. } => {
+            anyhow::anyhow!("{origin}: {e}")
+        }
+        SimError::Recording { ref source, .. } => {
+            anyhow::anyhow!("{origin}: {e}: {}", source.inner())
+        }
         other => bad_input(format!("{origin}: {other}")),
     }
 }

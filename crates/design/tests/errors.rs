@@ -106,7 +106,7 @@ fn non_finite_entry() {
     );
     assert!(
         e.to_string()
-            .contains("non-finite entry NaN at row 1, column 1"),
+            .contains("non-finite entry (not a number) at row 1, column 1"),
         "{e}"
     );
 }
@@ -265,14 +265,27 @@ fn no_convergence() {
         matches!(e, DesignError::NoConvergence { iterations: 0, .. }),
         "{e:?}"
     );
+    // Messages give six significant digits: both numbers read back to them.
     let text = e.to_string();
-    assert!(
-        text.contains(&format!(
-            "the relative residual is {reached:e}, above the accepted {:e}",
-            reached / 2.0
-        )),
-        "{text}"
-    );
+    let tail = text
+        .split("the relative residual is ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{text}"));
+    let (got, accepted) = tail
+        .split_once(", above the accepted ")
+        .unwrap_or_else(|| panic!("{text}"));
+    let close = |s: &str, want: f64| {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("{s:?} in {text}"));
+        assert!(
+            (v - want).abs() <= 1e-5 * want,
+            "{v} against {want} in {text}"
+        );
+    };
+    close(got, reached);
+    close(accepted, reached / 2.0);
 }
 
 #[test]

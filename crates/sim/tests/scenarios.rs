@@ -99,7 +99,7 @@ fn bad_scenarios_name_the_field_and_the_reason() {
         ),
         (
             "[vehicle]\nmass_kg = nan\n",
-            &["vehicle.mass_kg must be positive and finite, got NaN"],
+            &["vehicle.mass_kg must be positive and finite, got not a number"],
         ),
         (
             "[simulation]\nduration_s = 0.0\n",
@@ -130,7 +130,7 @@ fn bad_scenarios_name_the_field_and_the_reason() {
         ),
         (
             "[actuators]\nmodel = \"rotors\"\nspeed_max_rad_s = 2000.0\n",
-            &["actuators.speed_max_rad_s the rotor range [0, 2000] rad/s must contain the hover speed 2946.5 rad/s"],
+            &["actuators.speed_max_rad_s the rotor range [0, 2000] rad/s must contain the hover speed 2946.51 rad/s"],
         ),
         (
             "[uncertainty]\ninput_gain_scale = [1.9, -1.0, 1.9]\n",
@@ -145,7 +145,7 @@ fn bad_scenarios_name_the_field_and_the_reason() {
             &[
                 "scenario: TOML parse error at line 2, column 13",
                 "amplitude = [1.0, 1.0]",
-                "invalid length 2, expected an array of length 3",
+                "disturbance.sine[].amplitude: expected exactly 3 entries, got 2",
             ],
         ),
         (

@@ -3,12 +3,13 @@
 //! figures, with a copy of each disturbance series file in `series/`.
 
 use crate::out_dir::{print_summary, OutputDir};
-use crate::output::write_run_files;
+use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
 use crate::report::{sig4, summary_table};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_sim::SimError;
 use std::path::PathBuf;
 
 /// Arguments of `hexadob simulate`.
@@ -32,19 +33,46 @@ pub struct SimulateArgs {
 }
 
 /// Runs `hexadob simulate`.
+///
+/// The run happens inside the output folder being built: `timeseries.csv` is
+/// written row by row as the simulation goes (memory flat in the run's
+/// length), then `metrics.json`, `scenario.toml`, the series copies and the
+/// figures. A failed run leaves nothing behind.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let loaded = args.source.load()?;
     let out = OutputDir::prepare(&args.out, "simulate", args.force)?;
     let mut sim = loaded.simulation()?;
+    let rotors_modelled = sim.rotors_modelled();
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
-    let result = sim.run(true, |f| progress::set_fraction(&bar, f));
+    let dir = out.staging();
+    let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), rotors_modelled)
+        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+    let result = sim.run_with(&mut recorder, |f| progress::set_fraction(&bar, f));
     bar.finish_and_clear();
-    let output = result.map_err(|e| sim_error(e, &loaded.origin))?;
+    let summary = match result {
+        Ok(summary) => summary,
+        Err(SimError::Recording { source, .. }) => {
+            return Err(anyhow::anyhow!(
+                "cannot write the results to {}: cannot write timeseries.csv: {}",
+                args.out.display(),
+                source.inner()
+            ))
+        }
+        Err(e) => return Err(sim_error(e, &loaded.origin)),
+    };
 
     let (scenario, copies) = loaded.for_run_folder();
-    let written = (|| {
-        let dir = out.staging();
-        let written = write_run_files(dir, &scenario, &output, &loaded.display_name)?;
+    let (written, reduced) = (|| {
+        let (csv, figures) = recorder.finish()?;
+        let mut written = vec![csv];
+        written.extend(write_run_files(
+            dir,
+            &scenario,
+            &summary.metrics,
+            &figures,
+            rotors_modelled,
+            &loaded.display_name,
+        )?);
         for (rel, bytes) in &copies {
             let path = dir.join(rel);
             if let Some(parent) = path.parent() {
@@ -54,7 +82,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             std::fs::write(&path, bytes)
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
-        anyhow::Ok(written)
+        anyhow::Ok((written, figures.is_reduced()))
     })()
     .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
     out.commit()
@@ -68,18 +96,34 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if !copies.is_empty() {
         names.push("series/".to_owned());
     }
-    let simulated_s = output.metrics.steps as f64 / loaded.scenario.controller.rate_hz;
+    let metrics = &summary.metrics;
+    let simulated_s = metrics.steps as f64 / loaded.scenario.controller.rate_hz;
+    let mut notes = String::new();
+    if metrics.rejected_steps > 0 {
+        notes.push_str(&format!(
+            "note: the controller rejected {} of {} samples (held its last command)\n",
+            metrics.rejected_steps, metrics.steps
+        ));
+    }
+    if reduced {
+        notes.push_str(&format!(
+            "note: the figures show, of each of the {} recorded samples' traces, the first, \
+             lowest, highest and last sample of at least {} equal buckets\n",
+            summary.recorded,
+            crate::trace_buffer::MIN_BUCKETS
+        ));
+    }
     print_summary(
         &args.out,
         &format!(
-            "{} ({}): {} s simulated\n{}wrote {}: {} ({} rows in timeseries.csv)\n",
+            "{} ({}): {} s simulated\n{}{notes}wrote {}: {} ({} rows in timeseries.csv)\n",
             loaded.display_name,
             loaded.origin,
             sig4(simulated_s),
-            summary_table(&output.metrics),
+            summary_table(metrics),
             args.out.display(),
             names.join(", "),
-            output.samples.len(),
+            summary.recorded,
         ),
     )
 }
