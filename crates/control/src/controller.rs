@@ -14,11 +14,44 @@
 //! 7. the observer states advance over h with x1 and u_applied held
 //!    (eqs. 31–32, Remark 8), and the integral x3 by the rectangle rule.
 //!
-//! [`AttitudeController::step`] never fails and never panics: non-finite
-//! measurements or a bad h raise flags, the previous command is held and no
-//! state is updated; limits are enforced and reported in [`Flags`].
+//! [`AttitudeController::step`] never fails and never panics; limits are
+//! enforced and reported in [`Flags`].
+//!
+//! ## Samples outside the envelope
+//! A measurement or reference outside the input envelope
+//! ([`crate::envelope`]: non-finite, or |angle| > 2π, |rate| > 100 rad/s by
+//! default) raises `invalid_input` (not finite) or `out_of_envelope` (finite
+//! but outside), and the previous command is held. A step size h outside
+//! [h_min, h_max] (by default a quarter to four design periods; zero,
+//! negative, non-finite or a stall) raises `invalid_dt`; the command is
+//! still computed from the (valid) measurement, but over a step of zero
+//! length. Either way **no state changes**: not the prefilter, the observer
+//! (nor its AB2 history), the integral, nor whether the controller has
+//! started. Recovery is therefore immediate: the first accepted sample after
+//! any run of rejected ones gets, bit for bit, the command of a controller
+//! that never saw them, and rejected samples before the first accepted one
+//! leave the controller as fresh as [`AttitudeController::new`] made it.
+//!
+//! ## Safe idle
+//! Until a sample with a valid measurement and reference arrives (after
+//! [`AttitudeController::new`] or [`AttitudeController::reset`]) the held
+//! command is the *safe idle*, flagged `safe_idle`: u = 0 and, with a mixer,
+//! the least collective the rotors give with zero torque ([`Mixer::idle`]:
+//! every rotor of a symmetric layout at ω_min, spinning, never stopped);
+//! with ideal actuation u_T = 0.
+//!
+//! ## Bounds
+//! Every state and output is bounded inside the envelope
+//! ([`crate::bounds`]): the integral by `integral_limit_rad_s`, the estimate
+//! |Δ̂| (and so |u_dist|) by the anti-windup bound D = `max_abs_u` (with the
+//! compensation on and a mixer: the rotors' authority, if smaller) with
+//! back-calculation of the observer state, u by ±`max_abs_u`,
+//! and the observer's q1 by a clamp; settings for which any of these would
+//! overflow are refused when the controller is built.
 
-use crate::attitude::Attitude;
+use crate::attitude::{Attitude, EulerAngles};
+use crate::bounds::StepLimits;
+use crate::envelope::{clamp_abs, Envelope, InputEnvelope};
 use crate::error::{check_positive, SettingsError};
 use crate::lqr::LqrGain;
 use crate::mixer::{Mixer, MixerLimits, RotorGeometry, ROTORS};
@@ -71,6 +104,19 @@ pub struct ControllerSettings<T: Real> {
     /// The rotor mixer; `None` for ideal actuation (u reaches the vehicle as
     /// commanded, as in the paper). Default `None`.
     pub mixer: Option<(RotorGeometry<T>, MixerLimits<T>)>,
+    /// The samples the controller accepts: its design rate and the ranges of
+    /// h, angles and rates ([`crate::envelope`]). Default
+    /// [`InputEnvelope::at_rate_hz`]`(1000)`.
+    pub envelope: InputEnvelope<T>,
+    /// Bound on each |u_i| of the command, rad²/s²: u is clipped to it (which
+    /// raises `roll_pitch_limited` or `yaw_limited`, and so freezes the
+    /// integral like a mixer limit), and it bounds the observer's estimate
+    /// |Δ̂_i| (anti-windup; with the compensation on and a mixer, the rotors'
+    /// authority if smaller).
+    /// Default 10¹² rad²/s² on every axis: no rotorcraft reaches it (six
+    /// rotors at 10⁵ rad/s give 2·10¹⁰), so in practice only a bound on
+    /// wind-up, far from overflow even in f32.
+    pub max_abs_u: Vector3<T>,
 }
 
 impl<T: Real> ControllerSettings<T> {
@@ -91,10 +137,13 @@ impl<T: Real> ControllerSettings<T> {
             pitch_guard_rad: T::lit(80f64.to_radians()),
             prefilter_time_constant_s: Some(Vector3::repeat(T::one())),
             mixer: None,
+            envelope: InputEnvelope::at_rate_hz(T::lit(1000.0)),
+            max_abs_u: Vector3::repeat(T::lit(1e12)),
         }
     }
 
-    /// Checks every setting; the error names the field.
+    /// Checks every setting, including that none would overflow in use
+    /// inside the envelope ([`crate::bounds`]); the error names the field.
     pub fn validate(&self) -> Result<(), SettingsError> {
         self.build().map(|_| ())
     }
@@ -104,7 +153,8 @@ impl<T: Real> ControllerSettings<T> {
             FeedbackLaw::Lqr(k) => Law::Lqr(LqrGain::new(k)?),
             FeedbackLaw::Pid(g) => Law::Pid(PidLaw::new(g)?),
         };
-        let observer = DisturbanceObserver::new(self.observer)?;
+        let mut observer = DisturbanceObserver::new(self.observer)?;
+        let envelope = Envelope::new(&self.envelope)?;
         check_positive("state.integral_limit_rad_s", &self.integral_limit_rad_s)?;
         let assembler = ErrorStateAssembler::new(self.integral_limit_rad_s, self.pitch_guard_rad)?;
         let prefilter = match self.prefilter_time_constant_s {
@@ -115,12 +165,16 @@ impl<T: Real> ControllerSettings<T> {
             Some((geometry, limits)) => Some(Mixer::new(geometry, *limits)?),
             None => None,
         };
+        let limits = crate::bounds::build(self, mixer.as_ref())?;
+        observer.set_limits(limits.delta_max, limits.q1_max);
         Ok(Parts {
             law,
             observer,
             assembler,
             prefilter,
             mixer,
+            envelope,
+            limits,
         })
     }
 }
@@ -147,6 +201,8 @@ struct Parts<T: Real> {
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
     mixer: Option<Mixer<T>>,
+    envelope: Envelope<T>,
+    limits: StepLimits<T>,
 }
 
 /// One sample of the vehicle's state, as the estimator delivers it.
@@ -192,16 +248,30 @@ impl<T: Real> Reference<T> {
         }
     }
 
-    /// The sum of all numbers (finite if they all are, barring overflow).
-    #[inline]
-    fn sum(&self) -> T {
+    /// Whether the reference lies in the envelope: |p_i| or |r_i| within the
+    /// angle limit, |ṙ_i| within the rate limit, u_T finite.
+    #[inline(always)]
+    fn in_envelope(&self, env: &Envelope<T>) -> bool {
         match self {
-            Reference::Setpoint { p_rad, u_t } => p_rad.sum() + *u_t,
+            Reference::Setpoint { p_rad, u_t } => {
+                env.angle_ok(p_rad[0])
+                    & env.angle_ok(p_rad[1])
+                    & env.angle_ok(p_rad[2])
+                    & u_t.is_finite()
+            }
             Reference::Trajectory {
                 r_rad,
                 r_dot_rad_s,
                 u_t,
-            } => r_rad.sum() + r_dot_rad_s.sum() + *u_t,
+            } => {
+                env.angle_ok(r_rad[0])
+                    & env.angle_ok(r_rad[1])
+                    & env.angle_ok(r_rad[2])
+                    & env.rate_ok(r_dot_rad_s[0])
+                    & env.rate_ok(r_dot_rad_s[1])
+                    & env.rate_ok(r_dot_rad_s[2])
+                    & u_t.is_finite()
+            }
         }
     }
 
@@ -236,14 +306,25 @@ pub struct Flags {
     pub saturated_rotors: u8,
     /// The mixer moved the collective away from u_T.
     pub thrust_limited: bool,
-    /// The mixer reduced the yaw input.
+    /// The yaw input was reduced: by the mixer, or clipped at `max_abs_u`.
     pub yaw_limited: bool,
-    /// The mixer scaled roll and pitch down.
+    /// Roll and pitch were limited: scaled down together by the mixer, or one
+    /// of them clipped at `max_abs_u`.
     pub roll_pitch_limited: bool,
-    /// A measurement or reference was not finite: the previous command was held.
+    /// A measurement or reference was not finite: the previous command was
+    /// held and no state changed.
     pub invalid_input: bool,
-    /// The step size was not positive and finite: no state was advanced.
+    /// A measurement or reference was finite but outside the input envelope
+    /// ([`crate::envelope`]): the previous command was held and no state changed.
+    pub out_of_envelope: bool,
+    /// The step size h was outside the envelope's [h_min, h_max] (zero,
+    /// negative, non-finite, a stall): no state was advanced.
     pub invalid_dt: bool,
+    /// The observer's estimate Δ̂ sat at its anti-windup bound on some axis.
+    pub disturbance_limited: bool,
+    /// No sample has been accepted since the start or the last reset: the
+    /// command is the safe idle (see the module documentation).
+    pub safe_idle: bool,
 }
 
 impl Flags {
@@ -252,16 +333,23 @@ impl Flags {
         *self == Flags::default()
     }
 
-    /// True when the mixer limited the torques (not just the thrust).
+    /// True when the mixer or the `max_abs_u` clip limited the torques (not
+    /// just the thrust).
     pub fn torque_limited(&self) -> bool {
         self.yaw_limited || self.roll_pitch_limited
+    }
+
+    /// True when the sample was rejected or its step size was (invalid or
+    /// out-of-envelope input, invalid h).
+    pub fn rejected(&self) -> bool {
+        self.invalid_input || self.out_of_envelope || self.invalid_dt
     }
 }
 
 /// The output of one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Command<T: Real> {
-    /// u = u_LQR + u_dist (eq. 18) as requested, rad²/s².
+    /// u = u_LQR + u_dist (eq. 18) as requested, clipped to ±`max_abs_u`, rad²/s².
     pub u: Vector3<T>,
     /// u_LQR = −K·x (eq. 22) (or the PID output).
     pub u_lqr: Vector3<T>,
@@ -275,8 +363,8 @@ pub struct Command<T: Real> {
     /// inverted); all zero with ideal actuation, where no rotor is modelled
     /// (a [`Mixer`] allocates (u_T, u) when the numbers are wanted).
     pub omega_sq: [T; ROTORS],
-    /// Δ̂ = G(s)·Δ = −u_dist (eq. 30), in the units of u; tracked even with the
-    /// compensation disabled.
+    /// Δ̂ = G(s)·Δ = −u_dist (eq. 30), in the units of u, within its
+    /// anti-windup bound; tracked even with the compensation disabled.
     pub delta_hat: Vector3<T>,
     /// The error state x used in this step.
     pub state: ErrorState<T>,
@@ -287,15 +375,23 @@ pub struct Command<T: Real> {
 }
 
 impl<T: Real> Command<T> {
-    fn idle(u_t: T) -> Self {
+    /// The safe idle (see the module documentation), flagged `safe_idle`.
+    fn safe_idle(mixer: Option<&Mixer<T>>) -> Self {
         let z = Vector3::zeros();
+        let (u_applied, u_t, omega_sq) = match mixer {
+            Some(m) => {
+                let a = m.idle();
+                (a.u, a.u_t, a.omega_sq)
+            }
+            None => (z, T::zero(), [T::zero(); ROTORS]),
+        };
         Self {
             u: z,
             u_lqr: z,
             u_dist: z,
-            u_applied: z,
+            u_applied,
             u_t,
-            omega_sq: [T::zero(); ROTORS],
+            omega_sq,
             delta_hat: z,
             state: ErrorState::zeros(),
             reference: FilteredReference {
@@ -303,7 +399,10 @@ impl<T: Real> Command<T> {
                 r_dot_rad_s: z,
                 r_ddot_rad_s2: z,
             },
-            flags: Flags::default(),
+            flags: Flags {
+                safe_idle: true,
+                ..Flags::default()
+            },
         }
     }
 }
@@ -319,14 +418,18 @@ pub struct AttitudeController<T: Real> {
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
     mixer: Option<Mixer<T>>,
+    envelope: Envelope<T>,
+    limits: StepLimits<T>,
     started: bool,
     last: Command<T>,
 }
 
 impl<T: Real> AttitudeController<T> {
-    /// Builds the controller, validating every setting.
+    /// Builds the controller, validating every setting (and refusing those
+    /// that would overflow in use, see [`crate::bounds`]).
     pub fn new(settings: ControllerSettings<T>) -> Result<Self, SettingsError> {
         let parts = settings.build()?;
+        let last = Command::safe_idle(parts.mixer.as_ref());
         Ok(Self {
             settings,
             law: parts.law,
@@ -334,8 +437,10 @@ impl<T: Real> AttitudeController<T> {
             assembler: parts.assembler,
             prefilter: parts.prefilter,
             mixer: parts.mixer,
+            envelope: parts.envelope,
+            limits: parts.limits,
             started: false,
-            last: Command::idle(T::zero()),
+            last,
         })
     }
 
@@ -354,21 +459,37 @@ impl<T: Real> AttitudeController<T> {
         self.mixer.as_ref()
     }
 
-    /// Sets the prefilter state, e.g. to start a trajectory from the current attitude.
-    pub fn reset_prefilter(&mut self, r_rad: Vector3<T>, r_dot_rad_s: Vector3<T>) {
-        if let Some(p) = self.prefilter.as_mut() {
-            p.reset(r_rad, r_dot_rad_s);
+    /// Sets the prefilter state, e.g. to start a trajectory from the current
+    /// attitude. Returns false, and changes nothing, if a value lies outside
+    /// the envelope (|r_i| beyond the angle limit, |ṙ_i| beyond the rate
+    /// limit, or not finite); true otherwise (also without a prefilter).
+    pub fn reset_prefilter(&mut self, r_rad: Vector3<T>, r_dot_rad_s: Vector3<T>) -> bool {
+        let env = &self.envelope;
+        let ok =
+            r_rad.iter().all(|x| env.angle_ok(*x)) && r_dot_rad_s.iter().all(|x| env.rate_ok(*x));
+        if ok {
+            if let Some(p) = self.prefilter.as_mut() {
+                p.reset(r_rad, r_dot_rad_s);
+            }
         }
+        ok
     }
 
     /// Back to the state after [`AttitudeController::new`]: integral, observer
-    /// and prefilter at zero.
+    /// and prefilter at zero, the safe idle held.
     pub fn reset(&mut self) {
         self.assembler.set_integral(Vector3::zeros());
         self.observer.reset();
-        self.reset_prefilter(Vector3::zeros(), Vector3::zeros());
+        if let Some(p) = self.prefilter.as_mut() {
+            p.reset(Vector3::zeros(), Vector3::zeros());
+        }
         self.started = false;
-        self.last = Command::idle(T::zero());
+        self.last = Command::safe_idle(self.mixer.as_ref());
+    }
+
+    /// The input envelope in use, as set.
+    pub fn envelope(&self) -> &InputEnvelope<T> {
+        &self.settings.envelope
     }
 
     /// One controller step of length `dt_s` (the time until the next step).
@@ -386,22 +507,23 @@ impl<T: Real> AttitudeController<T> {
     ) -> &Command<T> {
         let attitude = measurement.attitude.resolve();
         let omega = measurement.omega_b_rad_s;
-        let dt_ok = dt_s.is_finite() && dt_s > T::zero();
-        // One test on the sum of all inputs: it is finite whenever they all
-        // are, unless finite values overflow, which the full test then settles.
-        let sum = attitude.eta_rad.sum()
-            + (attitude.sin_phi + attitude.cos_phi)
-            + (attitude.sin_theta + attitude.cos_theta)
-            + omega.sum()
-            + reference.sum();
-        let input_ok = sum.is_finite()
-            || (attitude.is_finite()
-                && omega.iter().all(|x| x.is_finite())
-                && reference.is_finite());
+        let env = &self.envelope;
+        let dt_ok = env.dt_ok(dt_s);
+        // The envelope: a few comparisons, each false for NaN, combined
+        // without branches.
+        let input_ok = env.angle_ok(attitude.eta_rad[0])
+            & env.angle_ok(attitude.eta_rad[1])
+            & env.angle_ok(attitude.eta_rad[2])
+            & env.trig_ok(attitude.sin_phi)
+            & env.trig_ok(attitude.cos_phi)
+            & env.trig_ok(attitude.sin_theta)
+            & env.trig_ok(attitude.cos_theta)
+            & env.rate_ok(omega[0])
+            & env.rate_ok(omega[1])
+            & env.rate_ok(omega[2])
+            & reference.in_envelope(env);
         if !input_ok {
-            self.last.flags.invalid_input = true;
-            self.last.flags.invalid_dt = !dt_ok;
-            return &self.last;
+            return self.reject(&attitude, &omega, reference, dt_ok);
         }
         let h = if dt_ok { dt_s } else { T::zero() };
 
@@ -429,22 +551,35 @@ impl<T: Real> AttitudeController<T> {
         let (x, state_flags) =
             self.assembler
                 .assemble(&attitude, &omega, &filtered.r_rad, &filtered.r_dot_rad_s);
-        if !self.started {
-            if self.settings.observer_start == ObserverStart::Bumpless {
+        let fresh = !self.started;
+        let bumpless = self.settings.observer_start == ObserverStart::Bumpless;
+        if fresh && dt_ok {
+            if bumpless {
                 self.observer.reset_bumpless(&x.x1, &x.x2);
             }
             self.started = true;
         }
 
-        // 3-5. Eq. 18: u = u_LQR + u_dist.
+        // 3-5. Eq. 18: u = u_LQR + u_dist, within ±max_abs_u.
         let u_lqr = self.law.control(&x);
-        let delta_hat = self.observer.estimate(&x.x1);
+        let (delta_hat, disturbance_limited) = if fresh && !dt_ok && bumpless {
+            // What the bumpless start would give, without starting.
+            (Vector3::zeros(), false)
+        } else {
+            self.observer.bounded_estimate(&x.x1)
+        };
         let u_dist = if self.settings.observer.enabled {
             -delta_hat
         } else {
             Vector3::zeros()
         };
-        let u = u_lqr + u_dist;
+        let u_raw = u_lqr + u_dist;
+        let lim = &self.limits.max_abs_u;
+        let u = Vector3::new(
+            clamp_abs(u_raw[0], lim[0]),
+            clamp_abs(u_raw[1], lim[1]),
+            clamp_abs(u_raw[2], lim[2]),
+        );
 
         // 6. Allocation.
         let u_t_request = reference.u_t();
@@ -452,6 +587,9 @@ impl<T: Real> AttitudeController<T> {
             near_singularity: state_flags.near_singularity,
             integral_clamped: state_flags.integral_clamped,
             invalid_dt: !dt_ok,
+            disturbance_limited,
+            roll_pitch_limited: (u[0] != u_raw[0]) | (u[1] != u_raw[1]),
+            yaw_limited: u[2] != u_raw[2],
             ..Flags::default()
         };
         let (u_applied, u_t, omega_sq) = match &self.mixer {
@@ -459,8 +597,8 @@ impl<T: Real> AttitudeController<T> {
                 let a = mixer.allocate(u_t_request, &u);
                 flags.saturated_rotors = a.saturated_rotors;
                 flags.thrust_limited = a.thrust_limited;
-                flags.yaw_limited = a.yaw_limited;
-                flags.roll_pitch_limited = a.roll_pitch_limited;
+                flags.yaw_limited |= a.yaw_limited;
+                flags.roll_pitch_limited |= a.roll_pitch_limited;
                 (a.u, a.u_t, a.omega_sq)
             }
             None => (u, u_t_request, [T::zero(); ROTORS]),
@@ -468,6 +606,9 @@ impl<T: Real> AttitudeController<T> {
 
         // 7. Observer (eqs. 31-32) and integral, with what reached the actuators.
         if dt_ok {
+            if disturbance_limited {
+                self.observer.hold_estimate(&x.x1, &x.x2, &delta_hat);
+            }
             self.observer.update(&x.x1, &u_applied, h);
             let saturated = flags.torque_limited();
             if !(saturated && self.settings.freeze_integral_on_saturation) {
@@ -487,6 +628,26 @@ impl<T: Real> AttitudeController<T> {
             reference: filtered,
             flags,
         };
+        &self.last
+    }
+
+    /// A sample outside the envelope: the last command held, with flags that
+    /// say why; nothing else changes.
+    #[cold]
+    #[inline(never)]
+    fn reject(
+        &mut self,
+        attitude: &EulerAngles<T>,
+        omega: &Vector3<T>,
+        reference: &Reference<T>,
+        dt_ok: bool,
+    ) -> &Command<T> {
+        let finite =
+            attitude.is_finite() && omega.iter().all(|x| x.is_finite()) && reference.is_finite();
+        let flags = &mut self.last.flags;
+        flags.invalid_input = !finite;
+        flags.out_of_envelope = finite;
+        flags.invalid_dt = !dt_ok;
         &self.last
     }
 

@@ -44,6 +44,10 @@
 //! - [`mixer`]: airframe geometry → effectiveness matrix (eqs. 8–10),
 //!   minimum-norm allocation with thrust-first desaturation.
 //! - [`pid`]: a per-axis PID on the same error signals, the classic baseline.
+//! - [`envelope`]: the input envelope (design rate, accepted ranges of h,
+//!   angles and rates) outside which a sample changes no state.
+//! - [`bounds`]: the worst-case magnitudes inside the envelope, and the
+//!   settings refused because they would overflow in use.
 //! - [`controller`]: [`AttitudeController`], which owns all of the above and
 //!   runs one fixed-rate step.
 //!
@@ -83,7 +87,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod attitude;
+pub mod bounds;
 pub mod controller;
+pub mod envelope;
 pub mod error;
 pub mod integrators;
 pub mod lqr;
@@ -98,6 +104,7 @@ pub use controller::{
     AttitudeController, Command, ControllerSettings, FeedbackLaw, Flags, Measurement,
     ObserverStart, Reference,
 };
+pub use envelope::InputEnvelope;
 pub use error::SettingsError;
 pub use integrators::Discretization;
 pub use lqr::LqrGain;

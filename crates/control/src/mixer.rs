@@ -152,6 +152,11 @@ pub struct Mixer<T: Real> {
     limits: MixerLimits<T>,
     omega_sq_min: T,
     omega_sq_max: T,
+    /// Requested collectives are clipped to ±this (2·6·ω_max², twice the most
+    /// the rotors give) before allocating, so no product in it can overflow.
+    u_t_cap: T,
+    /// The largest |u_i| the rotors produce on each axis (see [`Mixer::authority`]).
+    authority: Vector3<T>,
 }
 
 impl<T: Real> Mixer<T> {
@@ -203,13 +208,43 @@ impl<T: Real> Mixer<T> {
                 ));
             }
         }
+        let lo = limits.speed_min_rad_s * limits.speed_min_rad_s;
+        let hi = limits.speed_max_rad_s * limits.speed_max_rad_s;
+        let mut authority = Vector3::zeros();
+        for axis in 0..3 {
+            let (mut most, mut least) = (T::zero(), T::zero());
+            for i in 0..ROTORS {
+                let (a, b) = (m[(axis + 1, i)] * lo, m[(axis + 1, i)] * hi);
+                most += if a > b { a } else { b };
+                least += if a < b { a } else { b };
+            }
+            authority[axis] = if most > -least { most } else { -least };
+        }
         Ok(Self {
             m,
             m_pinv,
             limits,
-            omega_sq_min: limits.speed_min_rad_s * limits.speed_min_rad_s,
-            omega_sq_max: limits.speed_max_rad_s * limits.speed_max_rad_s,
+            omega_sq_min: lo,
+            omega_sq_max: hi,
+            u_t_cap: T::lit(2.0 * ROTORS as f64) * hi,
+            authority,
         })
+    }
+
+    /// The torque authority: per axis, the largest |u_i| (eq. 10) any rotor
+    /// speeds within the limits produce, max over ω_j² ∈ [ω_min², ω_max²] of
+    /// |Σ_j M_ij·ω_j²|, rad²/s². The input that reaches the vehicle never
+    /// exceeds it; for the hexarotor of eq. 9 it is 2·(ω_max² − ω_min²) in
+    /// roll, √3·(ω_max² − ω_min²) in pitch and 3·(ω_max² − ω_min²) in yaw.
+    pub fn authority(&self) -> &Vector3<T> {
+        &self.authority
+    }
+
+    /// The safe idle: the least collective the rotors can give with zero
+    /// torque, i.e. [`Mixer::allocate`] of (u_T = 0, u = 0): every rotor at
+    /// ω_min for a symmetric layout such as eq. 9 (spinning, not stopped).
+    pub fn idle(&self) -> Allocation<T> {
+        self.allocate(T::zero(), &Vector3::zeros())
     }
 
     /// The effectiveness matrix M (4×6).
@@ -243,10 +278,11 @@ impl<T: Real> Mixer<T> {
     }
 
     /// Allocates (u_T, u) to the rotors within the limits, torques first.
-    /// Non-finite inputs are treated as zero.
+    /// Non-finite inputs are treated as zero; a collective beyond ±12·ω_max²
+    /// (twice what the rotors give) as that bound.
     pub fn allocate(&self, u_t: T, u: &Vector3<T>) -> Allocation<T> {
         let finite = |x: T| if x.is_finite() { x } else { T::zero() };
-        let u_t = finite(u_t);
+        let u_t = crate::envelope::clip(finite(u_t), self.u_t_cap);
         let u = u.map(finite);
         let lo = self.omega_sq_min;
         let hi = self.omega_sq_max;

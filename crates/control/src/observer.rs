@@ -41,6 +41,7 @@
 //! staged method up to rounding (tested). Adams–Bashforth keeps its staged
 //! form, because its map depends on the previous step size too.
 
+use crate::envelope::{clamp_abs, clip};
 use crate::error::{check_positive, SettingsError};
 use crate::integrators::{Discretization, Integrator, OdeState};
 use crate::Real;
@@ -210,6 +211,12 @@ pub struct DisturbanceObserver<T: Real> {
     integrator: Integrator<T, ObserverState<T>>,
     /// Cached one-step map (Euler, RK4).
     map: StepMap<T>,
+    /// Anti-windup bound on each |Δ̂_i|, rad²/s² (the largest finite value: none).
+    delta_max: Vector3<T>,
+    /// V^N/g² per axis: turns an estimate back into x1 − q2.
+    v_over_g_sq: Vector3<T>,
+    /// Bound on each |q1_i|, rad/s (the largest finite value: none).
+    q1_max: Vector3<T>,
 }
 
 impl<T: Real> DisturbanceObserver<T> {
@@ -217,10 +224,14 @@ impl<T: Real> DisturbanceObserver<T> {
     pub fn new(settings: ObserverSettings<T>) -> Result<Self, SettingsError> {
         settings.validate()?;
         let g_sq = settings.g_obs_rad_s.component_mul(&settings.g_obs_rad_s);
+        let none = Vector3::repeat(T::max_value().unwrap_or_else(T::one));
         Ok(Self {
             settings,
             g_sq,
             g_sq_over_v: g_sq.component_div(&settings.v_nominal),
+            delta_max: none,
+            v_over_g_sq: settings.v_nominal.component_div(&g_sq),
+            q1_max: none,
             state: ObserverState {
                 q1: Vector3::zeros(),
                 q2: Vector3::zeros(),
@@ -228,6 +239,28 @@ impl<T: Real> DisturbanceObserver<T> {
             integrator: Integrator::new(settings.discretization),
             map: StepMap::empty(),
         })
+    }
+
+    /// Sets the bounds that keep the observer from winding up: the estimate
+    /// is held within |Δ̂_i| ≤ `delta_max_rad2_s2`_i (see
+    /// [`DisturbanceObserver::bounded_estimate`] and
+    /// [`DisturbanceObserver::hold_estimate`]) and q1 is clamped to
+    /// |q1_i| ≤ `q1_max_rad_s`_i after every update. A new observer has
+    /// none (both at the largest finite value). [`crate::AttitudeController`]
+    /// sets them from its settings (see [`crate::bounds`]).
+    pub fn set_limits(&mut self, delta_max_rad2_s2: Vector3<T>, q1_max_rad_s: Vector3<T>) {
+        self.delta_max = delta_max_rad2_s2;
+        self.q1_max = q1_max_rad_s;
+    }
+
+    /// The anti-windup bound on |Δ̂_i|, rad²/s².
+    pub fn delta_max(&self) -> &Vector3<T> {
+        &self.delta_max
+    }
+
+    /// The bound on |q1_i|, rad/s.
+    pub fn q1_max(&self) -> &Vector3<T> {
+        &self.q1_max
     }
 
     /// The settings in use.
@@ -279,6 +312,49 @@ impl<T: Real> DisturbanceObserver<T> {
         self.g_sq_over_v.component_mul(&(x1 - self.state.q2))
     }
 
+    /// Eq. 30 within the anti-windup bound: Δ̂ clipped to ±`delta_max`
+    /// (a NaN component to 0), and whether any component was clipped.
+    #[inline(always)]
+    pub fn bounded_estimate(&self, x1: &Vector3<T>) -> (Vector3<T>, bool) {
+        let mut est = self.estimate(x1);
+        let mut limited = false;
+        for i in 0..3 {
+            if !(est[i].abs() <= self.delta_max[i]) {
+                limited = true;
+                est[i] = clip(est[i], self.delta_max[i]);
+            }
+        }
+        (est, limited)
+    }
+
+    /// Anti-windup by back-calculation: on every axis where the estimate at
+    /// `x1` lies beyond its bound, sets the state to the one that holds the
+    /// estimate at `delta_hat` (the bound) and still, as
+    /// [`DisturbanceObserver::reset_bumpless`] does for Δ̂ = 0: with
+    /// e = (V^N/g²)·Δ̂, q2 = x1 − e and q1 = x2 − g·x1 − g·e, so Δ̂ = `delta_hat`
+    /// and dΔ̂/dt = 0. Call it with the clipped estimate of
+    /// [`DisturbanceObserver::bounded_estimate`] before the update. The
+    /// estimate then leaves the bound as soon as the disturbance falls below
+    /// it, following G(s) from there; without it the states run on past the
+    /// bound and hold the estimate there long after.
+    #[inline]
+    pub fn hold_estimate(&mut self, x1: &Vector3<T>, x2: &Vector3<T>, delta_hat: &Vector3<T>) {
+        let raw = self.estimate(x1);
+        let g = &self.settings.g_obs_rad_s;
+        let mut held = false;
+        for i in 0..3 {
+            if !(raw[i].abs() <= self.delta_max[i]) {
+                let e = self.v_over_g_sq[i] * delta_hat[i];
+                self.state.q2[i] = x1[i] - e;
+                self.state.q1[i] = x2[i] - g[i] * x1[i] - g[i] * e;
+                held = true;
+            }
+        }
+        if held {
+            self.integrator.reset();
+        }
+    }
+
     /// The right-hand side of eqs. 31–32 for held inputs x1 and u.
     #[inline(always)]
     fn derivative(
@@ -306,6 +382,7 @@ impl<T: Real> DisturbanceObserver<T> {
                 let next = integrator.step(&self.state, h_s, |s| self.derivative(s, x1, u_applied));
                 self.integrator = integrator;
                 self.state = next;
+                self.clamp_q1();
                 return;
             }
             Discretization::RungeKutta4 => true,
@@ -315,6 +392,15 @@ impl<T: Real> DisturbanceObserver<T> {
             self.map = StepMap::new(&self.settings, h_s, rk4);
         }
         self.state = self.map.apply(&self.state, x1, u_applied);
+        self.clamp_q1();
+    }
+
+    /// |q1_i| ≤ q1_max_i.
+    #[inline(always)]
+    fn clamp_q1(&mut self) {
+        for i in 0..3 {
+            self.state.q1[i] = clamp_abs(self.state.q1[i], self.q1_max[i]);
+        }
     }
 }
 
@@ -362,6 +448,64 @@ mod tests {
             obs.update(&x1, &Vector3::zeros(), 0.01);
         }
         assert!(obs.estimate(&x1).norm() < 1e-12);
+    }
+
+    #[test]
+    fn held_estimate_unwinds_at_once_when_the_disturbance_falls() {
+        // x1 = 0, u = -Delta: the observer's input is Delta (eq. 26). Delta = 10
+        // for 2 s, beyond the bound 1, then 0. Held at the bound with the
+        // state at rest there, the estimate leaves the bound on the first
+        // step or two after the fall and follows G(s) from it: (1 + g t)·e^(-g t).
+        for method in [
+            Discretization::Euler,
+            Discretization::RungeKutta4,
+            Discretization::AdamsBashforth2,
+        ] {
+            let g = 5.0;
+            let mut obs = observer(method, g, 2.2e-6);
+            obs.set_limits(Vector3::repeat(1.0), Vector3::repeat(1e9));
+            let (x1, x2) = (Vector3::zeros(), Vector3::zeros());
+            let h = 1e-3;
+            let mut at_bound = 0;
+            for k in 0..4000 {
+                let delta = if k < 2000 { 10.0 } else { 0.0 };
+                let (est, limited) = obs.bounded_estimate(&x1);
+                assert!(est.iter().all(|e| e.abs() <= 1.0), "{method:?} {k}");
+                if limited {
+                    at_bound = k;
+                    obs.hold_estimate(&x1, &x2, &est);
+                    // The raw estimate of the held state is the bound.
+                    assert!((obs.estimate(&x1) - est).norm() < 1e-9);
+                }
+                if k > 2000 {
+                    let t = (k - 2000) as f64 * h;
+                    let expected = (1.0 + g * t) * (-g * t).exp();
+                    assert!(
+                        (est[0] - expected).abs() < 5e-3,
+                        "{method:?} t = {t}: {} vs {expected}",
+                        est[0]
+                    );
+                }
+                obs.update(&x1, &Vector3::repeat(-delta), h);
+            }
+            // Euler's first step from rest changes Δ̂ only at second order.
+            assert!(
+                (2000..=2001).contains(&at_bound),
+                "{method:?}: last at the bound on step {at_bound}"
+            );
+        }
+    }
+
+    #[test]
+    fn q1_is_clamped_after_every_update() {
+        for method in [Discretization::RungeKutta4, Discretization::AdamsBashforth2] {
+            let mut obs = observer(method, 2.0, 1.0);
+            obs.set_limits(Vector3::repeat(1e300), Vector3::new(0.5, 1.0, 2.0));
+            for _ in 0..100 {
+                obs.update(&Vector3::repeat(-50.0), &Vector3::repeat(1e3), 0.01);
+            }
+            assert_eq!(obs.state().q1, Vector3::new(0.5, 1.0, 2.0), "{method:?}");
+        }
     }
 
     #[test]

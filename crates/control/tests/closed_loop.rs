@@ -131,6 +131,8 @@ fn f32_and_f64_controllers_agree() {
         pitch_guard_rad: s64.pitch_guard_rad as f32,
         prefilter_time_constant_s: s64.prefilter_time_constant_s.map(|v| v.cast()),
         mixer: None,
+        envelope: hexadob_control::InputEnvelope::at_rate_hz(1000.0),
+        max_abs_u: s64.max_abs_u.cast(),
     };
     let mut c32 = AttitudeController::new(s32).unwrap();
     let mut worst: f64 = 0.0;
@@ -191,7 +193,7 @@ fn bad_measurements_hold_the_last_command_and_raise_flags() {
     assert!(bad_dt.flags.invalid_dt && !bad_dt.flags.invalid_input);
     assert!(bad_dt.u.iter().all(|x| x.is_finite()));
     // Infinite inputs are invalid, wherever they are; huge finite ones whose
-    // sum overflows are not.
+    // sum overflows are finite but outside the input envelope.
     let inf_ref = Reference::hold(Vector3::new(0.0, f64::INFINITY, 0.0), 5.2e7);
     assert!(c.step(&m, &inf_ref, 1e-3).flags.invalid_input);
     let opposite = Measurement {
@@ -203,7 +205,8 @@ fn bad_measurements_hold_the_last_command_and_raise_flags() {
         omega_b_rad_s: Vector3::new(1.0e308, 1.0e308, 0.0),
         ..m
     };
-    assert!(!c.step(&huge, &r, 1e-3).flags.invalid_input);
+    let held = c.step(&huge, &r, 1e-3);
+    assert!(!held.flags.invalid_input && held.flags.out_of_envelope);
 }
 
 #[test]

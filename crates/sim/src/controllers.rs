@@ -8,10 +8,12 @@
 //!   (see `hexadob_control::pid`); no observer.
 
 use crate::error::SimError;
-use crate::scenario::{ActuatorModel, ControllerKind, ObserverStartName, Precision, Scenario};
+use crate::scenario::{
+    ActuatorModel, ControllerKind, ObserverStartName, Precision, ReferenceKind, Scenario,
+};
 use hexadob_control::{
-    AttitudeController, ControllerSettings, FeedbackLaw, MixerLimits, ObserverSettings,
-    ObserverStart, PidGains, Real, RotorGeometry,
+    AttitudeController, ControllerSettings, FeedbackLaw, InputEnvelope, MixerLimits,
+    ObserverSettings, ObserverStart, PidGains, Real, RotorGeometry,
 };
 use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
@@ -124,15 +126,80 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
             Vector3::from(scenario.reference.prefilter_time_constant_s).map(T::lit),
         ),
         mixer,
+        envelope: InputEnvelope::at_rate_hz(T::lit(c.rate_hz)),
+        ..ControllerSettings::hexarotor_default(v, design.k.map(T::lit))
     }
 }
 
+/// Refuses setpoints and initial rates that the flight code's input envelope
+/// (its defaults, [`InputEnvelope::at_rate_hz`]) would reject on every
+/// sample: the run would fly the safe idle, not the scenario.
+fn check_envelope(scenario: &Scenario) -> Result<(), SimError> {
+    let envelope = InputEnvelope::at_rate_hz(scenario.controller.rate_hz);
+    let angle_deg = envelope.max_abs_angle_rad.to_degrees();
+    let r = &scenario.reference;
+    for i in 0..3 {
+        let (field, largest) = match r.kind {
+            ReferenceKind::Hover => ("reference.attitude_deg", r.attitude_deg[i].abs()),
+            ReferenceKind::Square => (
+                "reference.amplitude_deg",
+                r.attitude_deg[i].abs() + r.amplitude_deg[i].abs(),
+            ),
+        };
+        if !largest.is_finite() || largest > angle_deg {
+            return Err(SimError::invalid(
+                format!("{field}[{i}]"),
+                format!(
+                    "asks for setpoints up to {largest} deg, beyond the flight code's input \
+                     envelope of +-{angle_deg} deg"
+                ),
+            ));
+        }
+    }
+    let rate_deg_s = envelope.max_abs_rate_rad_s.to_degrees();
+    for (i, w) in scenario.simulation.initial_rate_deg_s.iter().enumerate() {
+        if !w.is_finite() || w.abs() > rate_deg_s {
+            return Err(SimError::invalid(
+                format!("simulation.initial_rate_deg_s[{i}]"),
+                format!(
+                    "{w} deg/s is beyond the flight code's input envelope of +-{rate_deg_s:.0} \
+                     deg/s (a gyroscope's full scale is 2000-4000 deg/s)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl FlightController {
-    /// Builds the flight code for a scenario and its design.
+    /// Builds the flight code for a scenario and its design. Refuses a
+    /// vehicle whose hover collective u_T = m·g/b (eq. 8), the collective
+    /// the loop feeds the controller, is not a finite number in the
+    /// controller's precision: the controller would reject every sample.
     pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
         let err = |e: hexadob_control::SettingsError| SimError::Controller {
             message: e.to_string(),
         };
+        check_envelope(scenario)?;
+        let u_t = 6.0 * scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
+        let representable = match scenario.controller.precision {
+            Precision::F64 => u_t.is_finite(),
+            Precision::F32 => f32::lit(u_t).is_finite(),
+        };
+        if !representable {
+            return Err(SimError::invalid(
+                "vehicle.mass_kg",
+                format!(
+                    "gives a hover collective u_T = m*g/b = {u_t:e} rad^2/s^2 (mass {} kg) that \
+                     overflows the controller's {} numbers",
+                    scenario.vehicle.mass_kg,
+                    match scenario.controller.precision {
+                        Precision::F64 => "f64",
+                        Precision::F32 => "f32",
+                    }
+                ),
+            ));
+        }
         Ok(match scenario.controller.precision {
             Precision::F64 => Self::F64(Box::new(
                 AttitudeController::new(settings::<f64>(scenario, design)).map_err(err)?,
