@@ -40,6 +40,16 @@
 //! axis instead of four derivative evaluations, with the same result as the
 //! staged method up to rounding (tested). Adams–Bashforth keeps its staged
 //! form, because its map depends on the previous step size too.
+//!
+//! ## Anti-windup
+//! Driven through the compensation (u = u_LQR − Δ̂ reaching the vehicle), the
+//! observer and the law together have a pole at 0: with a vehicle that cannot
+//! respond (on the ground, or saturated) Δ̂ grows without bound. With limits
+//! set ([`DisturbanceObserver::set_limits`], done by the controller from its
+//! settings, see [`crate::bounds`]) the estimate is held within ±D
+//! ([`DisturbanceObserver::bounded_estimate`]), the state is moved back to the
+//! one that holds Δ̂ at the bound at rest ([`DisturbanceObserver::hold_estimate`],
+//! back-calculation), and q1 is clamped after every update.
 
 use crate::envelope::{clamp_abs, clip};
 use crate::error::{check_positive, SettingsError};
