@@ -325,6 +325,21 @@ fn array_fields_with_extra_entries_are_refused_with_their_lengths() {
 fn a_run_whose_samples_the_controller_rejects_fails_with_the_reason() {
     let dir = tempfile::tempdir().unwrap();
     let base = preset_text(dir.path(), "paper-case3-hover");
+    // Every measured roll rate beyond the controller's 100 rad/s envelope.
+    let text = format!("{base}\n[sensors]\ngyro_bias_rad_s = [150.0, 0.0, 0.0]\n");
+    std::fs::write(dir.path().join("biased.toml"), text).unwrap();
+    let out = run_with_deadline(
+        dir.path(),
+        &["simulate", "biased.toml", "--out", "o"],
+        DEADLINE,
+    );
+    let err = expect(&out, 1, "the controller rejected");
+    assert!(
+        err.contains("outside the controller's input envelope"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o").exists(), "no output for a failed run");
+    // A hover collective that overflows is bad input, refused before the run.
     let text = edited(&base, "mass_kg = 1.52", "mass_kg = 1e308");
     std::fs::write(dir.path().join("heavy.toml"), text).unwrap();
     let out = run_with_deadline(
@@ -332,9 +347,8 @@ fn a_run_whose_samples_the_controller_rejects_fails_with_the_reason() {
         &["simulate", "heavy.toml", "--out", "o"],
         DEADLINE,
     );
-    let err = expect(&out, 1, "the controller rejected");
-    assert!(err.contains("hover collective"), "{err}");
-    assert!(!dir.path().join("o").exists(), "no output for a failed run");
+    let err = expect(&out, 2, "vehicle.mass_kg gives a hover collective");
+    assert!(err.len() < 400, "a short message: {err}");
 }
 
 #[test]

@@ -74,14 +74,22 @@ fn observer_is_stepped_with_the_input_the_mixer_delivered() {
     let mixer = mixer();
     // An observer of the same settings, fed by hand with the allocator's output.
     let mut reference = DisturbanceObserver::new(settings.observer).unwrap();
-    let mut saturated = 0;
+    let (mut saturated, mut bounded) = (0, 0);
     run(settings, |k, cmd, c| {
         if k == 0 {
+            // The controller's anti-windup bounds, as it set them from its settings.
+            reference.set_limits(*c.observer().delta_max(), *c.observer().q1_max());
             reference.reset_bumpless(&cmd.state.x1, &cmd.state.x2);
         }
         let a = mixer.allocate(u_t(), &cmd.u);
         assert_eq!(cmd.u_applied, a.u, "step {k}: u_applied is the allocator's");
-        assert_eq!(cmd.delta_hat, reference.estimate(&cmd.state.x1), "step {k}");
+        let (estimate, limited) = reference.bounded_estimate(&cmd.state.x1);
+        assert_eq!(cmd.delta_hat, estimate, "step {k}");
+        assert_eq!(cmd.flags.disturbance_limited, limited, "step {k}");
+        if limited {
+            bounded += 1;
+            reference.hold_estimate(&cmd.state.x1, &cmd.state.x2, &estimate);
+        }
         reference.update(&cmd.state.x1, &a.u, H_S);
         assert_eq!(
             c.observer().state(),
@@ -94,6 +102,9 @@ fn observer_is_stepped_with_the_input_the_mixer_delivered() {
     });
     // The check means something only if u and u_applied differ often.
     assert!(saturated > 100, "only {saturated} saturated steps");
+    // The yaw disturbance winds the estimate up to its bound while yaw is
+    // saturated: the anti-windup path is stepped too.
+    assert!(bounded > 0, "the estimate never reached its bound");
 }
 
 /// x3 after one rectangle-rule step, clamped as the assembler clamps it.
@@ -134,7 +145,9 @@ fn integral_is_frozen_exactly_while_the_mixer_limits_torque() {
         });
         // Every regime occurs: torque-limited, thrust-only limited, unlimited.
         assert!(torque_limited > 50, "{torque_limited} torque-limited steps");
-        assert!(thrust_only > 50, "{thrust_only} thrust-only steps");
+        // (Thrust-only steps are the rarest: with the estimate bounded, about
+        // 50 of the 4000, in the short stretches after each setpoint step.)
+        assert!(thrust_only > 25, "{thrust_only} thrust-only steps");
         assert!(free > 50, "{free} unlimited steps");
         if freeze {
             assert!(frozen > 50, "{frozen} steps held x3 that would have moved");

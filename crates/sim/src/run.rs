@@ -479,7 +479,7 @@ impl World {
                 T::lit(h),
             );
             let out = CommandView::new(cmd);
-            let rejected = cmd.flags.invalid_input || cmd.flags.invalid_dt;
+            let rejected = cmd.flags.rejected();
             if rejected {
                 rejections.add(k, t_k, &cmd.flags)?;
             }
@@ -638,9 +638,12 @@ impl Rejections {
     fn add(&mut self, k: u64, t_s: f64, flags: &hexadob_control::Flags) -> Result<(), SimError> {
         self.count += 1;
         let reason = if flags.invalid_dt {
-            "the step size was not positive and finite"
-        } else {
+            "the step size was not positive and finite, or outside the controller's range"
+        } else if flags.invalid_input {
             "a measurement or the reference (attitude, rates, hover collective u_T) was not finite"
+        } else {
+            "a measurement or the reference lay outside the controller's input envelope \
+             (|angles| up to 2 pi rad, |rates| up to its max_abs_rate_rad_s)"
         };
         let (first_t_s, reason) = *self.first.get_or_insert((t_s, reason));
         if self.count > self.allowed {

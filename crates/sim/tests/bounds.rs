@@ -118,9 +118,10 @@ fn a_pid_bandwidth_beyond_the_nyquist_frequency_is_refused() {
 
 #[test]
 fn a_run_whose_samples_the_controller_rejects_fails_with_the_reason() {
-    // u_T = m·g/b overflows: every sample's reference is rejected and the command held.
+    // A gyro bias of 150 rad/s puts every measured roll rate beyond the
+    // controller's 100 rad/s envelope: every sample is rejected, the command held.
     let mut s = short_scenario();
-    s.vehicle.mass_kg = 1e308;
+    s.sensors.gyro_bias_rad_s = [150.0, 0.0, 0.0];
     let mut sim = Simulation::new(&s, &[]).expect("builds");
     match sim.run(false, |_| {}) {
         Err(SimError::InputRejected {
@@ -132,10 +133,21 @@ fn a_run_whose_samples_the_controller_rejects_fails_with_the_reason() {
             // 1 % of 200 samples may be rejected: the run stops at the third.
             assert_eq!((rejected, steps), (3, 3));
             assert_eq!(first_t_s, 0.0);
-            assert!(reason.contains("hover collective"), "{reason}");
+            assert!(
+                reason.contains("outside the controller's input envelope"),
+                "{reason}"
+            );
         }
         other => panic!("{other:?}"),
     }
+    // A hover collective u_T = m·g/b that overflows is refused before the run.
+    let mut s = short_scenario();
+    s.vehicle.mass_kg = 1e308;
+    let e = Simulation::new(&s, &[]).expect_err("refused").to_string();
+    assert!(
+        e.starts_with("vehicle.mass_kg gives a hover collective"),
+        "{e}"
+    );
     // The nominal vehicle rejects nothing.
     let out = Simulation::new(&short_scenario(), &[])
         .unwrap()
