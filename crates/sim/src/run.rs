@@ -18,8 +18,10 @@
 //! 5. the plant advances over h by `plant_steps_per_control` RK4 steps.
 //!
 //! The run stops with [`SimError::Diverged`] when the state stops being
-//! finite or |θ| reaches `max_abs_pitch_deg` (the Euler-angle error model is
-//! singular at 90°, Remark 5), and with [`SimError::InputRejected`] when the
+//! finite, |θ| reaches `max_abs_pitch_deg` (the Euler-angle error model is
+//! singular at 90°, Remark 5) or a true body rate leaves the flight code's
+//! input envelope (`max_abs_rate_rad_s`, 100 rad/s by default: beyond it the
+//! controller holds its last command, so the loop is open), and with [`SimError::InputRejected`] when the
 //! controller rejects more than [`crate::metrics::MAX_REJECTED_FRACTION`] of
 //! its samples (holding its last command instead of using them).
 //!
@@ -43,6 +45,7 @@ use crate::sensors::Sensors;
 use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
+use hexadob_design::error::Num;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
@@ -432,6 +435,7 @@ impl World {
         let hp = h / f64::from(substeps);
         let output_every = u64::from(sim.output_every);
         let max_pitch_rad = sim.max_abs_pitch_deg.to_radians();
+        let max_rate_rad_s = controller.settings().envelope.max_abs_rate_rad_s.to_f64();
         let mut acc = MetricsAccumulator::new(sim.settle_time_s());
         let mut recorded = 0u64;
         let mut rejections = Rejections::new(steps);
@@ -540,7 +544,7 @@ impl World {
                 bank.advance(h);
             }
             attitude = *tracker.update(&self.plant.state.q_ib);
-            self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad)?;
+            self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad, max_rate_rad_s)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }
@@ -563,26 +567,33 @@ impl World {
         t_s: f64,
         eta: &Vector3<f64>,
         max_pitch_rad: f64,
+        max_rate_rad_s: f64,
     ) -> Result<(), SimError> {
         let s = &self.plant.state;
         let (q, w) = (&s.q_ib.coords, &s.omega_b_rad_s);
         // Fast path: the quaternion is finite (its sum is, unless a component is not),
-        // every rate is at most 1e4 rad/s (false for NaN) and the pitch is in range.
+        // every rate is within the envelope (false for NaN) and the pitch is in range.
         let q_sum = q[0] + q[1] + q[2] + q[3];
         if q_sum.is_finite()
-            && w[0].abs() <= 1.0e4
-            && w[1].abs() <= 1.0e4
-            && w[2].abs() <= 1.0e4
+            && w[0].abs() <= max_rate_rad_s
+            && w[1].abs() <= max_rate_rad_s
+            && w[2].abs() <= max_rate_rad_s
             && eta[1].abs() < max_pitch_rad
         {
             return Ok(());
         }
-        self.divergence(t_s, eta, max_pitch_rad)
+        self.divergence(t_s, eta, max_pitch_rad, max_rate_rad_s)
     }
 
     /// Why the state failed the fast test of [`World::check_divergence`], if it diverged.
     #[cold]
-    fn divergence(&self, t_s: f64, eta: &Vector3<f64>, max_pitch_rad: f64) -> Result<(), SimError> {
+    fn divergence(
+        &self,
+        t_s: f64,
+        eta: &Vector3<f64>,
+        max_pitch_rad: f64,
+        max_rate_rad_s: f64,
+    ) -> Result<(), SimError> {
         let s = &self.plant.state;
         let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
             && s.omega_b_rad_s.iter().all(|x| x.is_finite());
@@ -605,10 +616,15 @@ impl World {
             });
         }
         let rate = s.omega_b_rad_s.amax();
-        if rate > 1.0e4 {
+        if rate > max_rate_rad_s {
             return Err(SimError::Diverged {
                 t_s,
-                reason: format!("body rate reached {rate:.3e} rad/s: the closed loop is unstable"),
+                reason: format!(
+                    "body rate reached {} rad/s, beyond the {} rad/s of the flight code's input \
+                     envelope (it holds its last command from there): the closed loop is lost",
+                    Num(rate),
+                    Num(max_rate_rad_s)
+                ),
             });
         }
         Ok(())
