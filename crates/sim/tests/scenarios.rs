@@ -198,3 +198,49 @@ fn a_run_that_leaves_the_valid_region_stops_with_when_and_why() {
         other => panic!("expected divergence, got {other:?}"),
     }
 }
+
+#[test]
+fn a_body_rate_beyond_the_flight_codes_envelope_is_a_divergence_at_the_step_it_happens() {
+    // A 5 N·m roll torque against the literal paper design spins the vehicle
+    // up about its roll axis alone (pitch and yaw stay exactly 0, so only
+    // the roll rate can leave the envelope), past the 100 rad/s the flight
+    // code accepts.
+    let run = |duration_s: f64| {
+        let text = format!(
+            r#"
+            [disturbance]
+            entry = "torque"
+            [[disturbance.constant]]
+            value = [5.0, 0.0, 0.0]
+            [controller]
+            kind = "lqr"
+            [simulation]
+            duration_s = {duration_s}
+            settle_time_s = 0.0
+            "#
+        );
+        let s = Scenario::from_toml_str(&text).unwrap();
+        Simulation::new(&s, &[]).unwrap().run(false, |_| {})
+    };
+    let t_s = match run(10.0) {
+        Err(SimError::Diverged { t_s, reason }) => {
+            assert!(reason.starts_with("body rate reached "), "{reason}");
+            assert!(
+                reason.contains("beyond the 100 rad/s of the flight code's input envelope"),
+                "{reason}"
+            );
+            t_s
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    };
+    // Reported at the end of the step whose state first left the envelope:
+    // one step less ends normally, exactly that many diverges at that time.
+    let h_s = 1e-3;
+    assert!(t_s > 0.1 && t_s < 10.0, "{t_s}");
+    let shorter = run(t_s - h_s);
+    assert!(shorter.is_ok(), "{shorter:?}");
+    match run(t_s) {
+        Err(SimError::Diverged { t_s: again, .. }) => assert_eq!(again, t_s),
+        other => panic!("expected divergence at {t_s} s, got {other:?}"),
+    }
+}
