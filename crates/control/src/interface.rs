@@ -349,6 +349,23 @@ pub(crate) fn dt_ok<T: Real>(dt_s: T) -> bool {
     dt_s.is_finite() && dt_s > T::zero()
 }
 
+/// The gate a rival's `step` opens with: the checked sensors `checked` (what
+/// its envelope accepted) and the reference, when both are usable and `dt_s`
+/// is; otherwise `Err` with the last output held, its flags saying whether
+/// the input or the step size was refused.
+pub(crate) fn admit<T: Real, S>(
+    last: &mut Output<T>,
+    checked: Option<S>,
+    reference: &Reference<T>,
+    dt_s: T,
+) -> Result<(S, ReferenceSample<T>), Output<T>> {
+    let dt_valid = dt_ok(dt_s);
+    match (checked, ReferenceSample::read(reference), dt_valid) {
+        (Some(s), Some(r), true) => Ok((s, r)),
+        (checked, r, _) => Err(last.hold(checked.is_none() || r.is_none(), !dt_valid)),
+    }
+}
+
 impl<T: Real> FlightController<T> for AttitudeController<T> {
     fn name(&self) -> &'static str {
         if self.settings().observer.enabled {

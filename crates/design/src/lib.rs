@@ -49,6 +49,7 @@
 #![deny(missing_docs)]
 
 pub mod balance;
+mod care_settings;
 mod compensated;
 pub mod error;
 pub mod frequency;

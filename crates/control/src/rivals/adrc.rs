@@ -54,8 +54,8 @@ use super::{
 use crate::controller::Reference;
 use crate::error::{check_positive, SettingsError};
 use crate::interface::{
-    dt_ok, Delivered, EnvelopeFields, FlightController, Output, ReferenceSample, SensorData,
-    SensorEnvelope, StepFlags,
+    admit, Delivered, EnvelopeFields, FlightController, Output, SensorData, SensorEnvelope,
+    StepFlags,
 };
 use crate::mixer::{MixerLimits, RotorGeometry};
 use crate::Real;
@@ -493,13 +493,10 @@ impl<T: Real> FlightController<T> for AdrcController<T> {
     }
 
     fn step(&mut self, sensors: &SensorData<T>, reference: &Reference<T>, dt_s: T) -> Output<T> {
-        let dt_valid = dt_ok(dt_s);
         let checked = self.settings.envelope.check_euler(sensors);
-        let reference = ReferenceSample::read(reference);
-        let (Some((euler, omega)), Some(r), true) = (checked, reference, dt_valid) else {
-            return self
-                .last
-                .hold(checked.is_none() || reference.is_none(), !dt_valid);
+        let ((euler, omega), r) = match admit(&mut self.last, checked, reference, dt_s) {
+            Ok(admitted) => admitted,
+            Err(held) => return held,
         };
         let y = euler.eta_rad;
         let (eta_dot, near_singularity) = euler.euler_rates(&omega, self.cos_theta_min);

@@ -49,8 +49,8 @@ use crate::attitude::quaternion_from_euler_zyx;
 use crate::controller::Reference;
 use crate::error::{check_positive, SettingsError};
 use crate::interface::{
-    dt_ok, Delivered, EnvelopeFields, FlightController, Output, ReferenceSample, SensorData,
-    SensorEnvelope, StepFlags,
+    admit, Delivered, EnvelopeFields, FlightController, Output, SensorData, SensorEnvelope,
+    StepFlags,
 };
 use crate::mixer::{effectiveness, MixerLimits, RotorGeometry, ROTORS};
 use crate::Real;
@@ -359,13 +359,10 @@ impl<T: Real> FlightController<T> for IndiController<T> {
     }
 
     fn step(&mut self, sensors: &SensorData<T>, reference: &Reference<T>, dt_s: T) -> Output<T> {
-        let dt_valid = dt_ok(dt_s);
         let checked = self.settings.envelope.check(sensors);
-        let reference = ReferenceSample::read(reference);
-        let (Some(s), Some(r), true) = (checked, reference, dt_valid) else {
-            return self
-                .last
-                .hold(checked.is_none() || reference.is_none(), !dt_valid);
+        let (s, r) = match admit(&mut self.last, checked, reference, dt_s) {
+            Ok(admitted) => admitted,
+            Err(held) => return held,
         };
         let nominal = self.coefficients.period_s;
         if (dt_s - nominal).abs() > T::lit(0.01) * nominal {

@@ -57,9 +57,7 @@ use super::quat::{canonical, dcm_z, from_two_vectors, inverse, normalized, world
 use crate::attitude::quaternion_from_euler_zyx;
 use crate::controller::Reference;
 use crate::error::SettingsError;
-use crate::interface::{
-    dt_ok, Delivered, FlightController, Output, ReferenceSample, SensorData, StepFlags,
-};
+use crate::interface::{admit, Delivered, FlightController, Output, SensorData, StepFlags};
 use crate::Real;
 use nalgebra::{Quaternion, Vector1, Vector3};
 
@@ -257,13 +255,10 @@ impl<T: Real> FlightController<T> for Px4Controller<T> {
     }
 
     fn step(&mut self, sensors: &SensorData<T>, reference: &Reference<T>, dt_s: T) -> Output<T> {
-        let dt_valid = dt_ok(dt_s);
         let checked = self.settings.envelope.check(sensors);
-        let reference = ReferenceSample::read(reference);
-        let (Some(s), Some(r), true) = (checked, reference, dt_valid) else {
-            return self
-                .last
-                .hold(checked.is_none() || reference.is_none(), !dt_valid);
+        let (s, r) = match admit(&mut self.last, checked, reference, dt_s) {
+            Ok(admitted) => admitted,
+            Err(held) => return held,
         };
         // mc_rate_control guards dt to [0.125 ms, 20 ms]; vehicle_angular_velocity
         // its differentiation interval to [20 us, 20 ms].
