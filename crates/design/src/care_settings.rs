@@ -117,3 +117,25 @@ impl CareSettings {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tolerance_at_its_upper_bound_is_refused_and_just_below_it_accepted() {
+        let at_bound = CareSettings {
+            rank_tolerance: 1.0,
+            ..CareSettings::default()
+        };
+        match at_bound.validate() {
+            Err(DesignError::InvalidSettings { field, .. }) => assert_eq!(field, "rank_tolerance"),
+            other => panic!("expected rank_tolerance refused, got {other:?}"),
+        }
+        let below = CareSettings {
+            rank_tolerance: 1.0 - f64::EPSILON,
+            ..CareSettings::default()
+        };
+        assert!(below.validate().is_ok());
+    }
+}
