@@ -6,6 +6,7 @@
 //! | module | what | paper |
 //! | --- | --- | --- |
 //! | [`riccati`] | CARE AᵀS + SA − SBR⁻¹BᵀS + Q = 0 for general dense data: balancing, matrix sign function, Newton–Kleinman with exact line search and compensated residuals | eqs. 21, 23, 24 |
+//! | [`care_file`] | the JSON problem file of `hexadob lqr`: A, B, Q, R | eq. 21 |
 //! | [`lqr`] | the attitude error model and its LQR, in the paper's input units or in acceleration units | eqs. 16, 19–25 |
 //! | [`robustness`] | δ_G of Theorem 9, the L1 norm of (sI − A_H)⁻¹B(I − G(s)), with an error estimate; bandwidth sweeps | eqs. 29, 35 |
 //! | [`frequency`] | G(jω) and the disturbance-to-error map Δ → x₁ with and without the observer | eqs. 25, 29, 30 |
@@ -49,6 +50,7 @@
 #![deny(missing_docs)]
 
 pub mod balance;
+pub mod care_file;
 mod compensated;
 pub mod error;
 pub mod frequency;

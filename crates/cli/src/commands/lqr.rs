@@ -13,11 +13,11 @@ use crate::exit::bad_input;
 use crate::input_file::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use crate::report::print;
 use clap::Args;
+use hexadob_design::care_file::CareProblem;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
 use hexadob_design::DesignError;
 use hexadob_sim::toml_input::{shorten, MAX_QUOTE_BYTES};
 use nalgebra::DMatrix;
-use serde::Deserialize;
 use serde_json::json;
 use std::fmt::Write as _;
 
@@ -30,34 +30,6 @@ pub struct LqrArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-/// The file's content: four row-major matrices, nothing else.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SystemFile {
-    a: Vec<Vec<f64>>,
-    b: Vec<Vec<f64>>,
-    q: Vec<Vec<f64>>,
-    r: Vec<Vec<f64>>,
-}
-
-/// A row-major nested list as a matrix; ragged rows are an error naming the field.
-fn matrix(field: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, String> {
-    let ncols = rows.first().map_or(0, Vec::len);
-    for (i, row) in rows.iter().enumerate() {
-        if row.len() != ncols {
-            return Err(format!(
-                "field \"{field}\": row {i} has {} entries but row 0 has {ncols} (rows must all \
-                 have the same length)",
-                row.len()
-            ));
-        }
-    }
-    if !rows.is_empty() && ncols == 0 {
-        return Err(format!("field \"{field}\": rows are empty"));
-    }
-    Ok(DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -107,21 +79,12 @@ pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
     let text = read_text_capped(&args.system, SYSTEM_JSON_MAX_BYTES)
         .map_err(|e| bad_input(format!("cannot read {path}: {e}")))?;
     // The parser's message can quote a value of the file: at most a few lines of it.
-    let file: SystemFile = serde_json::from_str(&text).map_err(|e| {
+    let CareProblem { a, b, q, r } = CareProblem::from_json_str(&text).map_err(|e| {
         bad_input(format!(
             "{path}: {}",
             shorten(&e.to_string(), MAX_QUOTE_BYTES)
         ))
     })?;
-    let parse = |field: &str, rows: &[Vec<f64>]| {
-        matrix(field, rows).map_err(|e| bad_input(format!("{path}: {e}")))
-    };
-    let (a, b, q, r) = (
-        parse("a", &file.a)?,
-        parse("b", &file.b)?,
-        parse("q", &file.q)?,
-        parse("r", &file.r)?,
-    );
     let sol = solve_care(&a, &b, &q, &r, &CareSettings::default()).map_err(|e| match e {
         // A solver that ran out of iterations is a failed run, not bad input.
         DesignError::NoConvergence { .. } => anyhow::anyhow!("{path}: {e}"),
@@ -144,20 +107,5 @@ pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
         print(&format!("{}\n", serde_json::to_string_pretty(&out)?))
     } else {
         print(&render_table(&sol))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ragged_rows_are_named() {
-        let e = matrix("b", &[vec![1.0, 2.0], vec![3.0]]).unwrap_err();
-        assert!(
-            e.contains("field \"b\": row 1 has 1 entries but row 0 has 2"),
-            "{e}"
-        );
-        assert_eq!(matrix("a", &[]).map(|m| m.shape()), Ok((0, 0)));
     }
 }
