@@ -153,6 +153,10 @@ impl TimeSeries {
     }
 
     /// Linear interpolation; the first value before the first time, the last after the last.
+    ///
+    /// Finite for every finite series, whatever its magnitudes: between two samples the
+    /// value lies between theirs (also where their difference, or that of their times,
+    /// overflows a double), and at a sample time it is that sample's value exactly.
     pub fn value(&self, t_s: f64) -> Vector3<f64> {
         let n = self.t_s.len();
         // `new` and `from_csv_str` guarantee n ≥ 1.
@@ -167,11 +171,128 @@ impl TimeSeries {
         // First index with t_k > t; 1 ≤ k ≤ n − 1 here.
         let k = self.t_s.partition_point(|&tk| tk <= t_s);
         let (t0, t1) = (self.t_s[k - 1], self.t_s[k]);
-        let frac = (t_s - t0) / (t1 - t0);
-        let (v0, v1) = (
-            Vector3::from(self.value[k - 1]),
-            Vector3::from(self.value[k]),
-        );
-        v0 + (v1 - v0) * frac
+        let frac = fraction(t_s, t0, t1);
+        let (v0, v1) = (self.value[k - 1], self.value[k]);
+        Vector3::new(
+            lerp(v0[0], v1[0], frac),
+            lerp(v0[1], v1[1], frac),
+            lerp(v0[2], v1[2], frac),
+        )
+    }
+}
+
+/// (t − t0)/(t1 − t0) in [0, 1] for t0 ≤ t < t1, all finite; the differences are taken
+/// at half scale where they overflow (times near ±`f64::MAX`).
+fn fraction(t: f64, t0: f64, t1: f64) -> f64 {
+    let span = t1 - t0;
+    let frac = if span.is_finite() {
+        (t - t0) / span
+    } else {
+        (0.5 * t - 0.5 * t0) / (0.5 * t1 - 0.5 * t0)
+    };
+    frac.clamp(0.0, 1.0)
+}
+
+/// v0 + (v1 − v0)·frac, kept between v0 and v1; where v1 − v0 overflows (values of opposite
+/// signs near ±`f64::MAX`), the weighted sum v0·(1 − frac) + v1·frac, which cannot.
+fn lerp(v0: f64, v1: f64, frac: f64) -> f64 {
+    let diff = v1 - v0;
+    let v = if diff.is_finite() {
+        v0 + diff * frac
+    } else {
+        v0 * (1.0 - frac) + v1 * frac
+    };
+    v.clamp(v0.min(v1), v0.max(v1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(rows: &[(f64, f64)]) -> TimeSeries {
+        let t = rows.iter().map(|r| r.0).collect();
+        let v = rows.iter().map(|r| [r.1, -r.1, 0.5 * r.1]).collect();
+        TimeSeries::new(t, v).unwrap()
+    }
+
+    /// Values near ±f64::MAX: v1 − v0 overflows, and v0 + inf·0 was NaN at the sample
+    /// time itself; the midpoint of −MAX and MAX is 0.
+    #[test]
+    fn extreme_values_interpolate_finitely_between_them() {
+        let m = f64::MAX;
+        let s = series(&[(0.0, -m), (1.0, m), (2.0, 1e308), (3.0, -1e308)]);
+        for (t, want) in [(0.0, -m), (0.5, 0.0), (1.0, m), (2.0, 1e308), (2.5, 0.0)] {
+            let w = s.value(t);
+            assert_eq!(w, Vector3::new(want, -want, 0.5 * want), "t = {t}");
+        }
+        let w = s.value(0.25);
+        assert!((w[0] / m + 0.5).abs() < 1e-15, "{w}");
+        for k in 0..=3000 {
+            let t = f64::from(k) * 1e-3;
+            let w = s.value(t);
+            assert!(w.iter().all(|x| x.is_finite()), "t = {t}: {w}");
+        }
+    }
+
+    /// Times near ±f64::MAX: t1 − t0 and t − t0 overflow (inf/inf was NaN).
+    #[test]
+    fn extreme_times_interpolate_finitely_between_them() {
+        let m = f64::MAX;
+        let s = series(&[(-m, 2.0), (m, 4.0)]);
+        assert_eq!(s.value(0.0), Vector3::new(3.0, -3.0, 1.5));
+        assert_eq!(s.value(-m), Vector3::new(2.0, -2.0, 1.0));
+        assert_eq!(s.value(m), Vector3::new(4.0, -4.0, 2.0));
+        assert_eq!(s.value(0.5 * m)[0], 3.5);
+        let s = series(&[(-m, -m), (m, m)]);
+        assert_eq!(s.value(0.0), Vector3::zeros());
+        assert!((s.value(0.5 * m)[0] / (0.5 * m) - 1.0).abs() < 1e-15);
+        for x in [-0.75 * m, -1.0, 1e-300, 1e300, 0.99 * m] {
+            let w = s.value(x);
+            assert!(
+                w.iter().all(|v| v.is_finite() && v.abs() <= m),
+                "t = {x}: {w}"
+            );
+        }
+    }
+
+    /// Ordinary values keep the plain formula, bit for bit, and stay between the samples.
+    #[test]
+    fn ordinary_values_are_the_plain_interpolation() {
+        let s = series(&[(0.0, 1.0), (0.3, 7.0), (1.1, -2.5)]);
+        for k in 0..=200 {
+            let t = f64::from(k) * 0.006;
+            let (j, t0, t1) = if t < 0.3 {
+                (1, 0.0, 0.3)
+            } else {
+                (2, 0.3, 1.1)
+            };
+            let (v0, v1) = (s.values()[j - 1][0], s.values()[j][0]);
+            let plain = v0 + (v1 - v0) * ((t - t0) / (t1 - t0));
+            let w = s.value(t)[0];
+            assert_eq!(
+                w.to_bits(),
+                plain.clamp(v0.min(v1), v0.max(v1)).to_bits(),
+                "t = {t}"
+            );
+            assert!(w >= v0.min(v1) && w <= v0.max(v1), "t = {t}");
+        }
+        assert_eq!(s.value(f64::NAN)[0], 1.0);
+        assert_eq!(s.value(f64::NEG_INFINITY)[0], 1.0);
+        assert_eq!(s.value(f64::INFINITY)[0], -2.5);
+    }
+
+    #[test]
+    fn fraction_and_lerp_stay_in_range() {
+        let m = f64::MAX;
+        assert_eq!(fraction(0.0, -m, m), 0.5);
+        assert_eq!(fraction(1.0, 0.0, 4.0), 0.25);
+        assert_eq!(fraction(-m, -m, m), 0.0);
+        assert_eq!(lerp(-m, m, 0.5), 0.0);
+        assert_eq!(lerp(-m, m, 1.0), m);
+        assert_eq!(lerp(m, -m, 0.0), m);
+        assert_eq!(lerp(1.0, 3.0, 0.5), 2.0);
+        assert_eq!(lerp(3.0, 1.0, 0.25), 2.5);
+        // Rounding that would step past the end is held at it.
+        assert_eq!(lerp(0.1, 0.3, 1.0), 0.3);
     }
 }
