@@ -1,6 +1,7 @@
-//! The `hexadob` command. A thin binary: parsing, files, figures, reports and
-//! progress live here; every bit of control and simulation logic lives in the
-//! libraries.
+//! The `hexadob` command. A thin binary: parsing, files, reports and progress
+//! live here; every bit of control and simulation logic lives in the
+//! libraries, and figures are drawn by `hexadob-plot` (this crate turns runs
+//! into figure data and writes the files).
 //!
 //! Exit codes: 0 success, 1 a run that failed (diverged, could not write its
 //! output; or wrote its output but could not print its summary, which the
@@ -14,7 +15,7 @@
 mod atomic;
 mod commands;
 mod exit;
-mod figures;
+mod figure_files;
 mod input_file;
 mod manifest;
 mod out_dir;

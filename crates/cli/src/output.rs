@@ -10,7 +10,7 @@
 //! Floats are written with Rust's shortest round-trip formatting, so reading
 //! the CSV back gives the recorded values bit for bit.
 
-use crate::figures::write_figure;
+use crate::figure_files::write_figure;
 use crate::run_figures::run_figures;
 use crate::trace_buffer::TraceBuffer;
 use anyhow::Context as _;

@@ -1,6 +1,6 @@
 //! Paper-style figures of one recorded run: its [`TraceBuffer`] in (every
 //! recorded sample, or min/max-preserving buckets of a long run), [`Figure`]s
-//! out (writing them is the caller's business, with `figures::write_figure`).
+//! out (writing them is the caller's business, with `figure_files::write_figure`).
 //!
 //! | function | shows | paper |
 //! |---|---|---|
@@ -12,8 +12,8 @@
 //!
 //! [`run_figures`] gives the whole set with the file stems `simulate` uses.
 
-use crate::figures::{Color, Figure, LineStyle, Panel, Series};
 use crate::trace_buffer::{Channel, TraceBuffer};
+use hexadob_plot::{Color, Figure, LineStyle, Panel, Series};
 use hexadob_sim::Entry;
 
 /// Symbol and name of each axis, in the order φ, θ, ψ.

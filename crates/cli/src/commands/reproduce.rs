@@ -22,7 +22,6 @@
 
 use crate::atomic::write_atomic;
 use crate::exit::bad_input;
-use crate::figures::{render_png, render_svg};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::presets;
@@ -40,6 +39,7 @@ use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::lqr::attitude_model;
 use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
+use hexadob_plot::{render_png, render_svg};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{ControllerDesign, Entry, Scenario, SimError, Simulation};
 use indicatif::ProgressBar;

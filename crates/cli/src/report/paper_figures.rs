@@ -8,9 +8,9 @@
 //! | 15, 18 | Case 3 hover / aggressive | Δ̂ against w and the true Δ of eq. 26 |
 
 use super::claims::{preset_name, Half, Mission};
-use crate::figures::Figure;
 use crate::run_figures::{attitude_figure, disturbance_figure, errors_figure, inputs_figure};
 use crate::trace_buffer::TraceBuffer;
+use hexadob_plot::Figure;
 use hexadob_sim::Entry;
 
 /// What a paper figure shows.

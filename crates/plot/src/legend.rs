@@ -1,0 +1,119 @@
+//! Legend placement: the corner of the plotting area that the drawn lines
+//! cross least.
+
+use crate::decimate::Point;
+use plotters::chart::SeriesLabelPosition;
+
+/// The corner for a legend box of `size` inside the plotting area `area`
+/// (top-left pixel, width and height) that the fewest drawn line pieces
+/// cross; ties go to upper right, upper left, lower right, lower left.
+pub(crate) fn pick_legend_corner(
+    area: ((i32, i32), (i32, i32)),
+    size: (i32, i32),
+    series: &[Vec<Vec<Point>>],
+) -> SeriesLabelPosition {
+    // plotters keeps the legend 5 px from the plotting area's edges.
+    let ((ax, ay), (aw, ah)) = area;
+    let (w, h) = size;
+    let left = ax + 5;
+    let right = ax + aw - w - 5;
+    let top = ay + 5;
+    let bottom = ay + ah - h - 5;
+    let candidates = [
+        (SeriesLabelPosition::UpperRight, right, top),
+        (SeriesLabelPosition::UpperLeft, left, top),
+        (SeriesLabelPosition::LowerRight, right, bottom),
+        (SeriesLabelPosition::LowerLeft, left, bottom),
+    ];
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, x, y) in candidates {
+        let rect = (x, y, x + w, y + h);
+        let hits = series
+            .iter()
+            .flatten()
+            .map(|segment| crossings(segment, rect))
+            .sum::<usize>();
+        if hits < best.0 {
+            best = (hits, pos);
+        }
+    }
+    best.1
+}
+
+/// How many pieces of a polyline (its segments, or its only point) touch
+/// the rectangle `(x0, y0, x1, y1)`.
+pub(crate) fn crossings(segment: &[Point], rect: (i32, i32, i32, i32)) -> usize {
+    match segment {
+        [] => 0,
+        [p] => usize::from(segment_hits_rect(p.px, p.px, rect)),
+        _ => segment
+            .windows(2)
+            .filter(|w| segment_hits_rect(w[0].px, w[1].px, rect))
+            .count(),
+    }
+}
+
+/// Whether the line from `a` to `b` touches the rectangle (Liang–Barsky).
+pub(crate) fn segment_hits_rect(
+    a: (i32, i32),
+    b: (i32, i32),
+    (x0, y0, x1, y1): (i32, i32, i32, i32),
+) -> bool {
+    let (ax, ay) = (f64::from(a.0), f64::from(a.1));
+    let (dx, dy) = (f64::from(b.0) - ax, f64::from(b.1) - ay);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-dx, ax - f64::from(x0)),
+        (dx, f64::from(x1) - ax),
+        (-dy, ay - f64::from(y0)),
+        (dy, f64::from(y1) - ay),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn legend_goes_to_the_emptiest_corner() {
+        let p = |x: i32, y: i32| Point {
+            x: 0.0,
+            y: 0.0,
+            px: (x, y),
+        };
+        let area = ((0, 0), (400, 300));
+        // A line through the upper right corner only.
+        let series = vec![vec![vec![p(200, 0), p(400, 100)]]];
+        assert_eq!(
+            pick_legend_corner(area, (100, 50), &series),
+            SeriesLabelPosition::UpperLeft
+        );
+        // A line across the whole top.
+        let series = vec![vec![vec![p(0, 20), p(400, 20)]]];
+        assert_eq!(
+            pick_legend_corner(area, (100, 50), &series),
+            SeriesLabelPosition::LowerRight
+        );
+        assert_eq!(
+            pick_legend_corner(area, (100, 50), &[]),
+            SeriesLabelPosition::UpperRight
+        );
+    }
+}
