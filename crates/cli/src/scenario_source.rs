@@ -56,8 +56,7 @@ impl ScenarioArgs {
     pub fn load(&self) -> anyhow::Result<LoadedScenario> {
         match (&self.preset, &self.scenario) {
             (Some(name), _) => {
-                let preset = presets::find(name)?;
-                let scenario = preset.scenario()?;
+                let scenario = presets::scenario(name)?;
                 finish(
                     scenario,
                     Path::new(""),

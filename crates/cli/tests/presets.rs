@@ -8,14 +8,10 @@ mod common;
 
 use common::{hexadob, stderr};
 
-const PAPER_PRESETS: [&str; 6] = [
-    "paper-case1-hover",
-    "paper-case1-aggressive",
-    "paper-case2-hover",
-    "paper-case2-aggressive",
-    "paper-case3-hover",
-    "paper-case3-aggressive",
-];
+/// Every preset's name, from the crate that owns them.
+fn preset_names() -> impl Iterator<Item = &'static str> {
+    hexadob_study::PRESETS.iter().map(|p| p.name)
+}
 
 fn stdout(out: &Output) -> String {
     String::from_utf8(out.stdout.clone()).expect("stdout is UTF-8")
@@ -24,19 +20,19 @@ fn stdout(out: &Output) -> String {
 /// The preset's file in the repository.
 fn preset_file(name: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../presets")
+        .join("../study/presets")
         .join(format!("{name}.toml"));
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 #[test]
-fn list_names_every_paper_preset_with_its_description() {
+fn list_names_every_preset_with_its_description() {
     let dir = tempfile::tempdir().unwrap();
     for args in [&["presets"][..], &["presets", "list"][..]] {
         let out = hexadob(dir.path(), args);
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
         let text = stdout(&out);
-        for name in PAPER_PRESETS {
+        for name in preset_names() {
             let line = text
                 .lines()
                 .find(|l| l.split_whitespace().next() == Some(name))
@@ -52,7 +48,7 @@ fn list_names_every_paper_preset_with_its_description() {
 #[test]
 fn show_prints_the_file_and_it_parses_back_as_the_preset() {
     let dir = tempfile::tempdir().unwrap();
-    for name in PAPER_PRESETS {
+    for name in preset_names() {
         let out = hexadob(dir.path(), &["presets", "show", name]);
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
         let shown = stdout(&out);
@@ -79,7 +75,7 @@ fn unknown_preset_is_bad_input_listing_the_known_names() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = stderr(&out);
         assert!(err.contains("paper-case4-hover"), "{err}");
-        for name in PAPER_PRESETS {
+        for name in preset_names() {
             assert!(err.contains(name), "{err}");
         }
         assert!(!err.contains("panicked"), "{err}");

@@ -15,32 +15,20 @@ mod common;
 
 use common::hexadob_env;
 
-// The documented criteria (report "Criteria of the claims"; claims.json "criteria").
-const TRACK_BOUND_DEG: f64 = 0.1;
-const TRACK_RMS_FRACTION: f64 = 0.01;
-const TRACK_HOVER_FRACTION: f64 = 0.01;
-const INCREASE_FACTOR: f64 = 1.1;
-const PAPER_BOUNDS_DEG: [f64; 3] = [2e-4, 5e-5, 2e-6];
-const ESTIMATE_TOLERANCE: f64 = 0.2;
-const IMPROVEMENT_FACTOR: f64 = 2.0;
-const ROTORS_INSIDE_MIN: f64 = 0.99;
-const PAYOFF_FACTOR: f64 = 10.0;
+// The documented criteria (report "Criteria of the claims"; claims.json
+// "criteria"), from the crate that owns them; the verdicts are recomputed
+// here from the metrics.
+use hexadob_study::claims::{
+    ESTIMATE_TOLERANCE, IMPROVEMENT_FACTOR, INCREASE_FACTOR, PAPER_BOUNDS_DEG, PAYOFF_FACTOR,
+    ROTORS_INSIDE_MIN, TRACK_BOUND_DEG, TRACK_HOVER_FRACTION, TRACK_RMS_FRACTION,
+};
+use hexadob_study::{Half, RunId};
 
-const PAPER_RUNS: [&str; 7] = [
-    "paper-case1-hover",
-    "paper-case1-aggressive",
-    "paper-case2-hover",
-    "paper-case2-aggressive",
-    "paper-case3-hover",
-    "paper-case3-aggressive",
-    "paper-case3-hover-torque-entry",
-];
-const TUNED_RUNS: [&str; 4] = [
-    "tuned-case2-hover",
-    "tuned-case2-aggressive",
-    "tuned-case3-hover",
-    "tuned-case3-aggressive",
-];
+/// The names of the runs of `half`, in report order.
+fn runs(half: Half) -> Vec<String> {
+    RunId::of(half).iter().map(RunId::to_string).collect()
+}
+
 const AXIS_KEYS: [&str; 6] = [
     "max_abs_err_deg",
     "rms_err_deg",
@@ -344,7 +332,7 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
     }
 }
 
-fn check_report(out: &Path, names: &[&str], quick: bool) {
+fn check_report(out: &Path, names: &[String], quick: bool) {
     // Run folders.
     let mut runs = BTreeMap::new();
     for name in names {
@@ -369,8 +357,8 @@ fn check_report(out: &Path, names: &[&str], quick: bool) {
 
     // Paper figures: 5-18, and 9-18 for the tuned design.
     let mut figures = 0;
-    let paper = names.contains(&"paper-case1-hover");
-    let tuned = names.contains(&"tuned-case2-hover");
+    let paper = names.iter().any(|n| n == "paper-case1-hover");
+    let tuned = names.iter().any(|n| n == "tuned-case2-hover");
     for n in 5..=18 {
         let mut stems = Vec::new();
         if paper {
@@ -545,10 +533,9 @@ fn reproduce_writes_a_consistent_report() {
         stdout.contains("paper-case3-hover-torque-entry diverged"),
         "{stdout}"
     );
-    let names: Vec<&str> = PAPER_RUNS
-        .iter()
-        .chain(TUNED_RUNS.iter())
-        .copied()
+    let names: Vec<String> = runs(Half::Paper)
+        .into_iter()
+        .chain(runs(Half::Tuned))
         .collect();
     check_report(&out, &names, true);
     // Nothing but the output directory was left next to it.
@@ -573,7 +560,7 @@ fn reproduce_writes_a_consistent_report() {
         &[],
     );
     assert_code(&again, 0);
-    check_report(&out, &TUNED_RUNS, true);
+    check_report(&out, &runs(Half::Tuned), true);
     assert!(!out.join("paper-case1-hover").exists());
 }
 
@@ -600,9 +587,9 @@ fn results_do_not_depend_on_the_number_of_threads() {
         assert!(text(&run.stdout).contains(&format!("({threads} threads)")));
         outs.push(out);
     }
-    check_report(&outs[0], &PAPER_RUNS, true);
-    for name in PAPER_RUNS {
-        let (a, b) = (outs[0].join(name), outs[1].join(name));
+    check_report(&outs[0], &runs(Half::Paper), true);
+    for name in runs(Half::Paper) {
+        let (a, b) = (outs[0].join(&name), outs[1].join(&name));
         if a.join("outcome.json").exists() {
             assert_eq!(
                 std::fs::read(a.join("outcome.json")).unwrap(),

@@ -7,9 +7,10 @@ use hexadob_sim::{Scenario, Simulation};
 use std::hint::black_box;
 
 fn closed_loop(c: &mut Criterion) {
-    let mut scenario =
-        Scenario::from_toml_str(include_str!("../../../presets/paper-case3-aggressive.toml"))
-            .expect("preset parses");
+    let mut scenario = Scenario::from_toml_str(include_str!(
+        "../../study/presets/paper-case3-aggressive.toml"
+    ))
+    .expect("preset parses");
     scenario.simulation.duration_s = 1.0;
     let sim = Simulation::new(&scenario, &[]).expect("preset builds");
     c.bench_function("paper_case3_aggressive_1s_1000_steps", |b| {

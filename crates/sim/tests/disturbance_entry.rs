@@ -12,8 +12,8 @@
 use hexadob_sim::{RunOutput, Scenario, Simulation, TimeSeries};
 use nalgebra::Vector3;
 
-const PAPER_CASE3_HOVER: &str = include_str!("../../../presets/paper-case3-hover.toml");
-const TUNED_CASE3_HOVER: &str = include_str!("../../../presets/tuned-case3-hover.toml");
+const PAPER_CASE3_HOVER: &str = include_str!("../../study/presets/paper-case3-hover.toml");
+const TUNED_CASE3_HOVER: &str = include_str!("../../study/presets/tuned-case3-hover.toml");
 
 fn run(s: &Scenario, series: &[TimeSeries]) -> (RunOutput, Vector3<f64>) {
     let mut sim = Simulation::new(s, series).unwrap();

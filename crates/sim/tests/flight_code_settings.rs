@@ -7,7 +7,7 @@
 use hexadob_sim::{Scenario, SimError, Simulation};
 
 fn case3(mass_kg: f64, precision: &str) -> Scenario {
-    let text = include_str!("../../../presets/paper-case3-hover.toml")
+    let text = include_str!("../../study/presets/paper-case3-hover.toml")
         .replace("mass_kg = 1.52", &format!("mass_kg = {mass_kg:e}"))
         .replace(
             "precision = \"f64\"",
@@ -45,7 +45,7 @@ fn the_scenario_rate_is_the_flight_code_design_rate() {
     use hexadob_control::{Attitude, Measurement, Reference};
     use hexadob_sim::controllers::FlightController;
     use nalgebra::Vector3;
-    let text = include_str!("../../../presets/paper-case3-hover.toml")
+    let text = include_str!("../../study/presets/paper-case3-hover.toml")
         .replace("rate_hz = 1000.0", "rate_hz = 100.0");
     let scenario = Scenario::from_toml_str(&text).unwrap();
     let design = hexadob_sim::ControllerDesign::for_scenario(&scenario).unwrap();
@@ -68,8 +68,8 @@ fn setpoints_and_rates_outside_the_flight_code_envelope_are_refused() {
     // Yaw 400 deg would be rejected by the controller on every sample
     // (|angle| <= 2 pi), and so would an initial rate beyond 100 rad/s: the
     // run would fly the safe idle.
-    let hover = include_str!("../../../presets/paper-case3-hover.toml");
-    let aggressive = include_str!("../../../presets/paper-case3-aggressive.toml");
+    let hover = include_str!("../../study/presets/paper-case3-hover.toml");
+    let aggressive = include_str!("../../study/presets/paper-case3-aggressive.toml");
     for (text, field) in [
         (
             hover.replacen(

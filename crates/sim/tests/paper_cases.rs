@@ -12,10 +12,10 @@ fn run(s: &Scenario) -> RunOutput {
     Simulation::new(s, &[]).unwrap().run(true, |_| {}).unwrap()
 }
 
-const CASE1_HOVER: &str = include_str!("../../../presets/paper-case1-hover.toml");
-const CASE2_HOVER: &str = include_str!("../../../presets/paper-case2-hover.toml");
-const CASE3_HOVER: &str = include_str!("../../../presets/paper-case3-hover.toml");
-const CASE3_AGGRESSIVE: &str = include_str!("../../../presets/paper-case3-aggressive.toml");
+const CASE1_HOVER: &str = include_str!("../../study/presets/paper-case1-hover.toml");
+const CASE2_HOVER: &str = include_str!("../../study/presets/paper-case2-hover.toml");
+const CASE3_HOVER: &str = include_str!("../../study/presets/paper-case3-hover.toml");
+const CASE3_AGGRESSIVE: &str = include_str!("../../study/presets/paper-case3-aggressive.toml");
 
 #[test]
 fn case1_hover_starts_at_minus1_1_0_degrees() {

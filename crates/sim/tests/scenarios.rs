@@ -6,27 +6,27 @@ use hexadob_sim::{Scenario, SimError, Simulation};
 const PRESETS: [(&str, &str); 6] = [
     (
         "paper-case1-hover",
-        include_str!("../../../presets/paper-case1-hover.toml"),
+        include_str!("../../study/presets/paper-case1-hover.toml"),
     ),
     (
         "paper-case1-aggressive",
-        include_str!("../../../presets/paper-case1-aggressive.toml"),
+        include_str!("../../study/presets/paper-case1-aggressive.toml"),
     ),
     (
         "paper-case2-hover",
-        include_str!("../../../presets/paper-case2-hover.toml"),
+        include_str!("../../study/presets/paper-case2-hover.toml"),
     ),
     (
         "paper-case2-aggressive",
-        include_str!("../../../presets/paper-case2-aggressive.toml"),
+        include_str!("../../study/presets/paper-case2-aggressive.toml"),
     ),
     (
         "paper-case3-hover",
-        include_str!("../../../presets/paper-case3-hover.toml"),
+        include_str!("../../study/presets/paper-case3-hover.toml"),
     ),
     (
         "paper-case3-aggressive",
-        include_str!("../../../presets/paper-case3-aggressive.toml"),
+        include_str!("../../study/presets/paper-case3-aggressive.toml"),
     ),
 ];
 

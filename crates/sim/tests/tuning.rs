@@ -13,11 +13,11 @@ use hexadob_sim::tuning::{
 use hexadob_sim::{ControllerDesign, Metrics, Scenario, SimError, Simulation, VehicleParams};
 use nalgebra::{Complex, Matrix4, Vector3, Vector4};
 
-const CASE2_HOVER: &str = include_str!("../../../presets/tuned-case2-hover.toml");
-const CASE3_HOVER: &str = include_str!("../../../presets/tuned-case3-hover.toml");
-const CASE2_AGGRESSIVE: &str = include_str!("../../../presets/tuned-case2-aggressive.toml");
-const CASE3_AGGRESSIVE: &str = include_str!("../../../presets/tuned-case3-aggressive.toml");
-const PAPER_CASE3_HOVER: &str = include_str!("../../../presets/paper-case3-hover.toml");
+const CASE2_HOVER: &str = include_str!("../../study/presets/tuned-case2-hover.toml");
+const CASE3_HOVER: &str = include_str!("../../study/presets/tuned-case3-hover.toml");
+const CASE2_AGGRESSIVE: &str = include_str!("../../study/presets/tuned-case2-aggressive.toml");
+const CASE3_AGGRESSIVE: &str = include_str!("../../study/presets/tuned-case3-aggressive.toml");
+const PAPER_CASE3_HOVER: &str = include_str!("../../study/presets/paper-case3-hover.toml");
 
 const PRESETS: [(&str, &str); 4] = [
     ("tuned-case2-hover", CASE2_HOVER),

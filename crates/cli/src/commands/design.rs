@@ -44,7 +44,7 @@ pub struct DesignArgs {
 
 fn load(source: &DesignSource) -> anyhow::Result<(Scenario, String)> {
     match (&source.preset, &source.config) {
-        (Some(name), _) => Ok((presets::find(name)?.scenario()?, format!("preset {name}"))),
+        (Some(name), _) => Ok((presets::scenario(name)?, format!("preset {name}"))),
         (None, Some(path)) => {
             let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES)
                 .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;

@@ -37,6 +37,6 @@ fn listing() -> String {
     let width = PRESETS.iter().map(|p| p.name.len()).max().unwrap_or(0);
     PRESETS
         .iter()
-        .map(|p| format!("{:<width$}  {}\n", p.name, p.description()))
+        .map(|p| format!("{:<width$}  {}\n", p.name, presets::description(p)))
         .collect()
 }

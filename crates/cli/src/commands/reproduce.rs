@@ -24,14 +24,9 @@ use crate::atomic::write_atomic;
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
-use crate::presets;
 use crate::progress;
-use crate::reproduce_report::claims::{
-    self, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict, TORQUE_RUN,
-};
 use crate::reproduce_report::content::{self, RenderedFigure, ReportInput, RunRecord};
 use crate::reproduce_report::paper_figures::PaperFigure;
-use crate::reproduce_report::vs_w::VsWAccumulator;
 use crate::reproduce_report::{html, markdown};
 use crate::scenario_source::sim_error;
 use crate::trace_buffer::TraceBuffer;
@@ -42,6 +37,10 @@ use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
 use hexadob_plot::{render_png, render_svg};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{ControllerDesign, Entry, Scenario, SimError, Simulation};
+use hexadob_study::campaign;
+use hexadob_study::campaign::Half;
+use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts, Verdict};
+use hexadob_study::vs_w::VsWAccumulator;
 use indicatif::ProgressBar;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -204,54 +203,18 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     )
 }
 
-/// The runs of `halves`, in report order: the paper presets and the
-/// torque-entry run, then the tuned presets.
+/// The runs of `halves`, in report order: the campaign of section 5
+/// ([`hexadob_study::campaign`]).
 fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
-    let mut jobs = Vec::new();
-    for &half in halves {
-        let cases: &[u8] = match half {
-            Half::Paper => &[1, 2, 3],
-            Half::Tuned => &[2, 3],
-        };
-        for &case in cases {
-            for mission in Mission::BOTH {
-                let name = preset_name(half, case, mission);
-                let preset = presets::find(&name).map_err(|_| {
-                    anyhow!("the built-in preset {name} is missing from this build")
-                })?;
-                jobs.push(Job {
-                    half,
-                    name,
-                    scenario: preset.scenario()?,
-                });
-            }
-        }
-        if half == Half::Paper {
-            let base = preset_name(Half::Paper, 3, Mission::Hover);
-            let mut scenario = presets::find(&base)
-                .map_err(|_| anyhow!("the built-in preset {base} is missing from this build"))?
-                .scenario()?;
-            scenario.name = TORQUE_RUN.to_owned();
-            scenario.description = format!(
-                "{base} with disturbance.entry = \"torque\": eq. 13 read literally, w of eq. 48 a body torque in N·m"
-            );
-            scenario.disturbance.entry = Entry::Torque;
-            jobs.push(Job {
-                half,
-                name: TORQUE_RUN.to_owned(),
-                scenario,
-            });
-        }
-    }
-    if let Some(d) = duration_s {
-        for job in &mut jobs {
-            let sim = &mut job.scenario.simulation;
-            let old = sim.duration_s;
-            sim.settle_time_s = sim.settle_time_s.map(|t| t * d / old);
-            sim.duration_s = d;
-        }
-    }
-    Ok(jobs)
+    let runs = campaign(halves, duration_s).context("cannot build the runs of section 5")?;
+    Ok(runs
+        .into_iter()
+        .map(|run| Job {
+            half: run.id.half(),
+            name: run.name(),
+            scenario: run.scenario,
+        })
+        .collect())
 }
 
 /// The factor that puts w in the units of u (see [`VsW`]): 1 at the input,
@@ -467,6 +430,7 @@ fn terminal_summary(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexadob_study::TORQUE_RUN;
 
     #[test]
     fn paper_jobs_are_the_six_presets_and_the_torque_run() {

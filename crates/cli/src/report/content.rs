@@ -1,17 +1,17 @@
 //! What the reproduce report says: the document built from the runs, their
 //! designs, the paper figures and the claims. Every number comes from a run
 //! (its scenario, design or metrics) and is printed with
-//! [`super::claims::num`]; nothing is typed in.
+//! [`hexadob_study::claims::num`]; nothing is typed in.
 
-use super::claims::{
-    self, criteria_text, num, preset_name, Claim, Half, Mission, Outcome, RunFacts, Verdict,
-    AXIS_WORDS, TORQUE_RUN,
-};
 use super::document::Document;
 use super::paper_figures::PaperFigure;
 use hexadob_design::robustness::DeltaG;
 use hexadob_sim::scenario::{ActuatorModel, ControllerKind, ReferenceKind};
 use hexadob_sim::{ControllerDesign, Entry, Metrics, Scenario};
+use hexadob_study::campaign::{preset_name, Half, Mission, TORQUE_RUN};
+use hexadob_study::claims::{
+    self, criteria_text, num, Claim, Outcome, RunFacts, Verdict, AXIS_WORDS,
+};
 use nalgebra::{Complex, Vector3};
 
 /// One run as the report needs it.

@@ -7,11 +7,11 @@
 //! | 6, 8, 10, 12, 14, 17 | same | control inputs u, rad²/s² |
 //! | 15, 18 | Case 3 hover / aggressive | Δ̂ against w and the true Δ of eq. 26 |
 
-use super::claims::{preset_name, Half, Mission};
 use crate::run_figures::{attitude_figure, disturbance_figure, errors_figure, inputs_figure};
 use crate::trace_buffer::TraceBuffer;
 use hexadob_plot::Figure;
 use hexadob_sim::Entry;
+use hexadob_study::campaign::{preset_name, Half, Mission};
 
 /// What a paper figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,0 +1,20 @@
+//! Studies: sets of scenarios, their runs, and what the runs say.
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`presets`] | the built-in scenario files |
+//! | [`campaign`] | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
+//! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
+//! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
+//!
+//! Nothing here prints or touches files: the command reads and writes, this
+//! crate says what to run and what the results mean.
+#![forbid(unsafe_code)]
+
+pub mod campaign;
+pub mod claims;
+pub mod presets;
+pub mod vs_w;
+
+pub use campaign::{campaign, CampaignRun, Half, Mission, RunId, TORQUE_RUN};
+pub use presets::{Preset, PresetError, PRESETS};
