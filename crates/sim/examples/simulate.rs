@@ -2,14 +2,14 @@
 //! run it, and print the metrics — what `hexadob simulate` does, minus the
 //! files and figures.
 //!
-//! `cargo run --release -p hexadob-sim --example simulate -- presets/paper-case3-hover.toml`
+//! `cargo run --release -p hexadob-sim --example simulate -- crates/study/presets/paper-case3-hover.toml`
 
 use hexadob_sim::{Scenario, Simulation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args()
         .nth(1)
-        .unwrap_or_else(|| "presets/paper-case3-hover.toml".to_string());
+        .unwrap_or_else(|| "crates/study/presets/paper-case3-hover.toml".to_string());
     let text = std::fs::read_to_string(&path)?;
     let scenario = Scenario::from_toml_str(&text)?;
     let mut sim = Simulation::new(&scenario, &[])?;
