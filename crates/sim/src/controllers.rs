@@ -19,19 +19,32 @@ use hexadob_design::error::Num;
 use hexadob_design::linalg::eigenvalues;
 use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
+use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
+use hexadob_design::DesignError;
 use nalgebra::{Complex, DMatrix, SMatrix, Vector3};
 
-/// The gain the controller flies with, and how it was obtained.
+/// The scenario's design: the gain the controller flies with, how it was
+/// obtained, and the closed loop it gives on the nominal model. Built once
+/// here ([`ControllerDesign::for_scenario`]) for the simulator, `design` and
+/// `reproduce` alike.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerDesign {
     /// The law.
     pub kind: ControllerKind,
     /// K (3×9) of u = −K·x (eq. 22); for PID the equivalent diagonal gain.
     pub k: SMatrix<f64, 3, 9>,
+    /// S of eq. 21, the CARE solution (`None` for PID).
+    pub s: Option<SMatrix<f64, 9, 9>>,
+    /// B of eq. 16 for the nominal V^N.
+    pub b: SMatrix<f64, 9, 3>,
+    /// A_H = A − B·K (eq. 25) for the nominal model.
+    pub a_h: SMatrix<f64, 9, 9>,
     /// Eigenvalues of A − B·K (eq. 24) for the nominal model.
     pub closed_loop_poles: Vec<Complex<f64>>,
     /// Relative CARE residual of the LQR solve (`None` for PID).
     pub care_relative_residual: Option<f64>,
+    /// Iterations of the CARE solve (`None` for PID).
+    pub care_iterations: Option<usize>,
     /// V^N (eq. 11) of the nominal vehicle.
     pub v_nominal: Vector3<f64>,
     /// Observer bandwidths g, rad/s (used by `lqr+dob`).
@@ -44,7 +57,8 @@ impl ControllerDesign {
         let c = &scenario.controller;
         let v_nominal = scenario.vehicle.v_diag();
         let design_err = |source: hexadob_design::DesignError| SimError::Design { source };
-        let (k, poles, residual) = match c.kind {
+        let (a, b) = attitude_model(&v_nominal).map_err(design_err)?;
+        let (k, s, poles, residual, iterations) = match c.kind {
             ControllerKind::Lqr | ControllerKind::LqrDob => {
                 let q = SMatrix::<f64, 9, 9>::from_diagonal(&c.q_diag.into());
                 let r = SMatrix::<f64, 3, 3>::from_diagonal(&c.r_diag.into());
@@ -58,15 +72,16 @@ impl ControllerDesign {
                 .map_err(design_err)?;
                 (
                     d.k,
+                    Some(d.s),
                     d.closed_loop_poles.clone(),
                     Some(d.diagnostics.relative_residual),
+                    Some(d.diagnostics.iterations),
                 )
             }
             ControllerKind::Pid => {
                 let gains = PidGains::pole_placement(&v_nominal, &c.pid_bandwidth_rad_s.into())
                     .map_err(|source| SimError::Controller { source })?;
                 let k = gains.to_gain_matrix();
-                let (a, b) = attitude_model(&v_nominal).map_err(design_err)?;
                 // Bounded QR: nalgebra's complex_eigenvalues loops for ever on some inputs.
                 let a_cl = a - b * k;
                 let poles = eigenvalues(
@@ -74,17 +89,27 @@ impl ControllerDesign {
                     "the PID closed loop A − BK",
                 )
                 .map_err(design_err)?;
-                (k, poles, None)
+                (k, None, poles, None, None)
             }
         };
         Ok(Self {
             kind: c.kind,
             k,
+            s,
+            b,
+            a_h: a - b * k,
             closed_loop_poles: poles,
             care_relative_residual: residual,
+            care_iterations: iterations,
             v_nominal,
             observer_bandwidth_rad_s: c.observer_bandwidth_rad_s.into(),
         })
+    }
+
+    /// δ_G of Theorem 9 (eq. 35) for this closed loop A_H and the observer
+    /// bandwidths g.
+    pub fn delta_g(&self, settings: &L1Settings) -> Result<DeltaG, DesignError> {
+        delta_g(&self.a_h, &self.b, &self.observer_bandwidth_rad_s, settings)
     }
 }
 

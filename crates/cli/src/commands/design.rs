@@ -2,19 +2,17 @@
 //! (eqs. 20–24) of a scenario's controller on its nominal vehicle, and the
 //! robustness figure δ_G of Theorem 9 for its observer bandwidths.
 
-use crate::exit::bad_input;
+use crate::exit::{bad_input, bad_input_error};
 use crate::input_file::{read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use crate::presets;
 use crate::report::print;
 use clap::Args;
 use hexadob_design::error::fmt_num;
-use hexadob_design::lqr::{design_attitude_lqr, InputUnits};
-use hexadob_design::riccati::CareSettings;
-use hexadob_design::robustness::{delta_g, L1Settings};
+use hexadob_design::robustness::L1Settings;
 use hexadob_design::DesignError;
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::Scenario;
-use nalgebra::{SMatrix, Vector3};
+use hexadob_sim::{ControllerDesign, Scenario, SimError};
+use nalgebra::SMatrix;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -72,38 +70,48 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
              of eqs. 20-23 (kind = \"lqr\" or \"lqr+dob\")"
         )));
     }
-    let v_nominal = scenario.vehicle.v_diag();
-    let q = SMatrix::<f64, 9, 9>::from_diagonal(&c.q_diag.into());
-    let r = SMatrix::<f64, 3, 3>::from_diagonal(&c.r_diag.into());
-    let lqr = design_attitude_lqr(
-        &v_nominal,
-        &q,
-        &r,
-        InputUnits::RotorSpeedSquared,
-        &CareSettings::default(),
-    )
-    .map_err(|e| bad_input(format!("{origin}: {e}")))?;
-    let g = Vector3::from(c.observer_bandwidth_rad_s);
-    let a_h = lqr.closed_loop_matrix();
-    let dg = delta_g(&a_h, &lqr.b, &g, &L1Settings::default()).map_err(|e| match e {
-        // Bandwidths δ_G cannot be computed for are the scenario's.
-        DesignError::TooStiff { .. } | DesignError::InvalidParameter { .. } => bad_input(format!(
-            "{origin}: delta_G for controller.observer_bandwidth_rad_s = [{}]: {e}",
-            c.observer_bandwidth_rad_s.map(fmt_num).join(", ")
-        )),
-        _ => anyhow::anyhow!("{origin}: delta_G: {e}"),
+    let design = ControllerDesign::for_scenario(&scenario).map_err(|e| match e {
+        SimError::Design { source } => bad_input_error(source).context(origin.clone()),
+        other => anyhow::Error::new(other).context(origin.clone()),
     })?;
-    let poles: Vec<[f64; 2]> = lqr.closed_loop_poles.iter().map(|p| [p.re, p.im]).collect();
+    let v_nominal = design.v_nominal;
+    let dg = design
+        .delta_g(&L1Settings::default())
+        .map_err(|e| match e {
+            // Bandwidths δ_G cannot be computed for are the scenario's.
+            DesignError::TooStiff { .. } | DesignError::InvalidParameter { .. } => {
+                bad_input(format!(
+                    "{origin}: delta_G for controller.observer_bandwidth_rad_s = [{}]: {e}",
+                    c.observer_bandwidth_rad_s.map(fmt_num).join(", ")
+                ))
+            }
+            _ => anyhow::anyhow!("{origin}: delta_G: {e}"),
+        })?;
+    // An LQR design always has S, its residual and iteration count.
+    let (Some(s), Some(residual), Some(iterations)) = (
+        design.s,
+        design.care_relative_residual,
+        design.care_iterations,
+    ) else {
+        return Err(anyhow::anyhow!(
+            "{origin}: the LQR design has no CARE solution"
+        ));
+    };
+    let poles: Vec<[f64; 2]> = design
+        .closed_loop_poles
+        .iter()
+        .map(|p| [p.re, p.im])
+        .collect();
 
     if args.json {
         let out = json!({
             "scenario": scenario.name,
             "v_nominal": [v_nominal[0], v_nominal[1], v_nominal[2]],
-            "k": rows(&lqr.k),
-            "s": rows(&lqr.s),
+            "k": rows(&design.k),
+            "s": rows(&s),
             "closed_loop_poles": poles,
-            "care_relative_residual": lqr.diagnostics.relative_residual,
-            "care_iterations": lqr.diagnostics.iterations,
+            "care_relative_residual": residual,
+            "care_iterations": iterations,
             "observer_bandwidth_rad_s": c.observer_bandwidth_rad_s,
             "delta_g": dg.value,
             "delta_g_error_estimate": dg.error_estimate,
@@ -121,7 +129,9 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
         )?;
         writeln!(t, "K (eq. 23), u = -K x, columns x1(3) x2(3) x3(3):")?;
         for i in 0..3 {
-            let row: Vec<String> = (0..9).map(|j| format!("{:11.4e}", lqr.k[(i, j)])).collect();
+            let row: Vec<String> = (0..9)
+                .map(|j| format!("{:11.4e}", design.k[(i, j)]))
+                .collect();
             writeln!(t, "  {}", row.join(" "))?;
         }
         writeln!(t, "closed-loop poles of A - BK (eq. 24):")?;
@@ -131,7 +141,7 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
         writeln!(
             t,
             "CARE relative residual {:.3e} ({} iterations)",
-            lqr.diagnostics.relative_residual, lqr.diagnostics.iterations
+            residual, iterations
         )?;
         writeln!(
             t,

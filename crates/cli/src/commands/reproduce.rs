@@ -32,11 +32,10 @@ use crate::scenario_source::sim_error;
 use crate::trace_buffer::TraceBuffer;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
-use hexadob_design::lqr::attitude_model;
-use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
+use hexadob_design::robustness::L1Settings;
 use hexadob_plot::{render_png, render_svg};
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::{ControllerDesign, Entry, Scenario, SimError, Simulation};
+use hexadob_sim::{Entry, Scenario, SimError, Simulation};
 use hexadob_study::campaign;
 use hexadob_study::campaign::Half;
 use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts, Verdict};
@@ -232,20 +231,6 @@ fn w_scale(scenario: &Scenario, v_true: &Vector3<f64>) -> [f64; 3] {
     }
 }
 
-/// δ_G of Theorem 9 (eq. 35) for the design's closed loop A_H = A − B·K
-/// (eqs. 16, 25) and observer bandwidths, or why it could not be computed.
-fn delta_g_of(design: &ControllerDesign) -> Result<DeltaG, String> {
-    let (a, b) = attitude_model(&design.v_nominal).map_err(|e| e.to_string())?;
-    let a_h = a - b * design.k;
-    delta_g(
-        &a_h,
-        &b,
-        &design.observer_bandwidth_rad_s,
-        &L1Settings::default(),
-    )
-    .map_err(|e| e.to_string())
-}
-
 /// Runs one job and writes its folder into `dir`: the time series streamed
 /// to `timeseries.csv` as the run goes, Δ̂ against w accumulated alongside.
 fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<Done> {
@@ -254,8 +239,11 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
     let design = sim.design().clone();
     let v_true = sim.v_true();
     let rotors_modelled = sim.rotors_modelled();
-    let delta_g =
-        (job.scenario.controller.kind == ControllerKind::LqrDob).then(|| delta_g_of(&design));
+    let delta_g = (job.scenario.controller.kind == ControllerKind::LqrDob).then(|| {
+        design
+            .delta_g(&L1Settings::default())
+            .map_err(|e| e.to_string())
+    });
     let run_dir = dir.join(&job.name);
     std::fs::create_dir(&run_dir)
         .with_context(|| format!("cannot create {}", run_dir.display()))?;
