@@ -39,6 +39,7 @@ pub const PRESETS: &[Preset] = presets![
     "paper-case2-aggressive",
     "paper-case3-hover",
     "paper-case3-aggressive",
+    "paper-case3-hover-dispersed",
     "tuned-case2-hover",
     "tuned-case2-aggressive",
     "tuned-case3-hover",

@@ -98,6 +98,39 @@ pub enum SimError {
         source: crate::run::SinkError,
     },
 
+    /// A `[[dispersion]]` entry can draw a value that makes the scenario invalid.
+    #[error(
+        "dispersion[{index}]: {field} = {} (a value its {distribution} distribution can draw) makes the scenario invalid: {source}",
+        Num(*.value)
+    )]
+    DispersionInvalid {
+        /// Index of the entry in `[[dispersion]]`.
+        index: usize,
+        /// Its field path.
+        field: String,
+        /// The value tried.
+        value: f64,
+        /// The distribution's name.
+        distribution: &'static str,
+        /// Why the scenario with that value is invalid.
+        #[source]
+        source: Box<SimError>,
+    },
+
+    /// The scenario drawn for one run of a campaign is invalid (a combination of
+    /// dispersed values that each alone are valid) or cannot be built (its controller
+    /// design fails).
+    #[error("run {run_index} (seed {seed}): the drawn scenario cannot be run: {source}")]
+    DrawnRunInvalid {
+        /// Index k of the run in the campaign.
+        run_index: u64,
+        /// The run's seed.
+        seed: u64,
+        /// Why the drawn scenario is invalid.
+        #[source]
+        source: Box<SimError>,
+    },
+
     /// The closed loop left the region where the simulation means anything.
     #[error("simulation diverged at t = {} s: {reason}", Num(*.t_s))]
     Diverged {

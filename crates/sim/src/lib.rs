@@ -20,6 +20,12 @@
 //! | [`controllers`] | the scenario's controller design and flight code (f64/f32) |
 //! | [`run`] | the closed loop and the true Δ (eq. 26); samples streamed to a [`SampleSink`] |
 //! | [`metrics`] | errors, ultimate bounds, estimate quality |
+//! | [`field_path`] | paths to scenario fields (`disturbance.sine[0].phase_rad`) on the scenario's serde value |
+//! | [`distributions`] | uniform, normal, truncated-normal, log-uniform, choice; Φ, Φ⁻¹ |
+//! | [`dispersion`] | `[[dispersion]]`: fields drawn per run of a campaign, checked before any run |
+//! | [`failure`] | `[failure]`: when a run counts as a failure |
+//! | [`monte_carlo`] | run k of a campaign: its seed from (S, k) alone, its draw, its row of results |
+//! | [`stats`] | Wilson intervals, quantiles with distribution-free intervals, streaming accumulators |
 //!
 //! ```
 //! use hexadob_sim::{Scenario, Simulation};
@@ -45,16 +51,22 @@
 #![deny(missing_docs)]
 
 pub mod controllers;
+pub mod dispersion;
+pub mod distributions;
 pub mod disturbance;
 pub mod error;
 pub mod euler_tracking;
+pub mod failure;
+pub mod field_path;
 pub mod metrics;
+pub mod monte_carlo;
 pub mod plant;
 pub mod rotors;
 pub mod run;
 pub mod scenario;
 pub mod sensors;
 mod series;
+pub mod stats;
 pub mod toml_input;
 pub mod tuning;
 mod validation;

@@ -12,6 +12,8 @@
 //! | `[reference]` | `kind = "hover"` or `"square"` (eq. 47 through the prefilter) | hover at 0 |
 //! | `[controller]` | `kind = "lqr"`, `"lqr+dob"` or `"pid"`; Q, r of Table 2, observer bandwidths, rate, discretisation, precision | Table 2, lqr+dob |
 //! | `[simulation]` | duration, plant steps per control step, initial attitude, output decimation, settle time | 30 s |
+//! | `[failure]` | when a run of a campaign fails: divergence, ultimate bound, saturation ([`crate::failure`]) | 5°, 5 % |
+//! | `[[dispersion]]` | fields a Monte Carlo campaign draws per run ([`crate::dispersion`]); a single run uses the nominal values | none |
 //!
 //! The square-wave defaults follow PAPER-NOTES.md: amplitude (20°, 20°, 30°),
 //! period (8 s, 8 s, 16 s), each starting at +amplitude at t = 0, filtered by
@@ -21,8 +23,10 @@
 //! [`Scenario::from_toml_str`] parses and validates; [`Scenario::to_toml_string`]
 //! writes a complete, editable file back.
 
+use crate::dispersion::DispersionSpec;
 use crate::disturbance::DisturbanceSettings;
 use crate::error::SimError;
+use crate::failure::FailureCriteria;
 use crate::rotors::RotorSettings;
 use crate::sensors::SensorSettings;
 use crate::vehicle::{VehicleParams, VehicleScales};
@@ -62,6 +66,12 @@ pub struct Scenario {
     /// Run length and integration.
     #[serde(default)]
     pub simulation: SimulationSection,
+    /// When a run of a campaign counts as a failure.
+    #[serde(default)]
+    pub failure: FailureCriteria,
+    /// The fields a Monte Carlo campaign disperses (none by default).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dispersion: Vec<DispersionSpec>,
 }
 
 /// Which actuator model the plant uses.

@@ -40,9 +40,14 @@ impl Scenario {
         self.validate_reference()?;
         self.validate_controller()?;
         self.validate_simulation()?;
+        self.failure.validate()?;
         // The gusts are generated up to the run's horizon (Simulation::new): their tables
         // must fit the memory budget (the series are checked when loaded).
-        self.disturbance.check_table_budget(self.horizon_s(), 0)
+        self.disturbance.check_table_budget(self.horizon_s(), 0)?;
+        if !self.dispersion.is_empty() {
+            crate::dispersion::Dispersions::new(self)?;
+        }
+        Ok(())
     }
 
     fn validate_reference(&self) -> Result<(), SimError> {
