@@ -166,7 +166,7 @@ impl Moments {
     }
 }
 
-/// The type-7 p-quantile of `sorted` (ascending, no NaN); `None` if empty.
+/// The type-7 p-quantile of `sorted` (ascending, finite); `None` if empty.
 pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
     let n = sorted.len();
     if n == 0 || !(0.0..=1.0).contains(&p) {
@@ -177,8 +177,8 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
     let frac = h - lo as f64;
     let x = sorted[lo];
     Some(match sorted.get(lo + 1) {
-        Some(&next) if frac > 0.0 => x + frac * (next - x),
-        _ => x,
+        Some(&next) => x + frac * (next - x),
+        None => x,
     })
 }
 
@@ -186,7 +186,7 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
 /// the p-quantile of n values at `confidence` (see the module doc), or `None`
 /// when n is too small.
 pub fn order_statistic_ranks(n: u64, p: f64, confidence: f64) -> Option<(u64, u64)> {
-    if n == 0 || !(p > 0.0 && p < 1.0) || !(confidence > 0.0 && confidence < 1.0) {
+    if n == 0 || !inside_unit_interval(p) || !inside_unit_interval(confidence) {
         return None;
     }
     let tail = 0.5 * (1.0 - confidence);
@@ -208,6 +208,11 @@ pub fn order_statistic_ranks(n: u64, p: f64, confidence: f64) -> Option<(u64, u6
         (Some(l), Some(u)) if l >= 1 && u <= n && l < u => Some((l, u)),
         _ => None,
     }
+}
+
+/// 0 < x < 1.
+fn inside_unit_interval(x: f64) -> bool {
+    x > 0.0 && x < 1.0
 }
 
 /// P(Binomial(n, p) ≤ i) over the window where it moves (mode ± 40σ).
@@ -300,8 +305,8 @@ fn estimate(sorted_tail: &[f64], n: u64, p: f64) -> Option<QuantileEstimate> {
     let frac = h - h.floor();
     let x = rank(lo)?;
     let value = match rank(lo + 1) {
-        Some(next) if frac > 0.0 => x + frac * (next - x),
-        _ => x,
+        Some(next) => x + frac * (next - x),
+        None => x,
     };
     let interval_95 = match order_statistic_ranks(n, p, 0.95) {
         Some((l, u)) => Some(Interval {
@@ -575,6 +580,11 @@ mod tests {
         assert_eq!(order_statistic_ranks(0, 0.5, 0.95), None);
         assert_eq!(order_statistic_ranks(10, 0.0, 0.95), None);
         assert_eq!(order_statistic_ranks(10, 0.5, 1.0), None);
+        assert_eq!(order_statistic_ranks(100, 0.5, 0.0), None);
+        assert_eq!(order_statistic_ranks(1_000_000, 0.5, 1.0), None);
+        assert!(
+            inside_unit_interval(0.5) && !inside_unit_interval(0.0) && !inside_unit_interval(1.0)
+        );
         // Large n: the ranks sit about 1.96 σ either side of n·p.
         let (l, u) = order_statistic_ranks(1_000_000, 0.99, 0.95).unwrap();
         let sd = (1e6f64 * 0.99 * 0.01).sqrt();
