@@ -194,6 +194,13 @@ fn bad_dispersions_are_refused_naming_the_field_and_the_reason() {
         ),
         (
             r#"field = "uncertainty.vehicle.inertia"
+               distribution = "choice"
+               values = [1.0, 2.0]
+               weights = [1.0, 0.0]"#,
+            "dispersion[0].weights[1] must be positive and finite, got 0",
+        ),
+        (
+            r#"field = "uncertainty.vehicle.inertia"
                distribution = "gamma""#,
             "unknown variant `gamma`",
         ),
