@@ -5,7 +5,7 @@
 //! `tuned-case2-aggressive`: design half, case 1–3 of section 5, mission) or
 //! the torque-entry reading of eq. 13 ([`TORQUE_RUN`]:
 //! `paper-case3-hover` with `disturbance.entry = "torque"`, w a body torque
-//! in N·m). [`campaign`] builds the scenarios of every run of the halves
+//! in N·m). [`campaign()`] builds the scenarios of every run of the halves
 //! asked for, in report order.
 
 use crate::presets::{self, PresetError};

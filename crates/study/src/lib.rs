@@ -3,7 +3,7 @@
 //! | module | owns |
 //! |---|---|
 //! | [`presets`] | the built-in scenario files |
-//! | [`campaign`] | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
+//! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!

@@ -203,7 +203,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
 }
 
 /// The runs of `halves`, in report order: the campaign of section 5
-/// ([`hexadob_study::campaign`]).
+/// ([`hexadob_study::campaign()`]).
 fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
     let runs = campaign(halves, duration_s).context("cannot build the runs of section 5")?;
     Ok(runs

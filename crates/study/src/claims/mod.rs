@@ -21,10 +21,14 @@
 //! | tuned design: rotors inside their limits | `rotors` | 1 − `rotor_limit_fraction` ≥ [`ROTORS_INSIDE_MIN`] |
 //! | eq. 13 read literally (w a torque in N·m) keeps the Case 3 hover bounds | `torque-entry` | the run completes and every ultimate bound ≤ [`PAPER_BOUNDS_DEG`] |
 //!
-//! A run that diverged fails every claim that needs it, with the time and
-//! reason of the divergence as the reason.
+//! The claims are a table ([`specs`]: one [`ClaimSpec`] per row, its id,
+//! statement, runs and [`Criterion`]) evaluated by one function
+//! ([`evaluate_spec`]). A run that was not made leaves a claim not
+//! evaluated; a run that diverged fails every claim that needs it, with the
+//! time and reason of the divergence as the reason (except Case 2's
+//! "unable to track", which a divergence proves).
 
-use crate::campaign::{preset_name, Half, Mission, TORQUE_RUN};
+use crate::campaign::{Half, Mission};
 pub use crate::vs_w::{VsW, SMOOTHING_S};
 use hexadob_sim::scenario::ReferenceKind;
 use hexadob_sim::{Metrics, Scenario};
@@ -88,7 +92,7 @@ pub enum Outcome {
 /// What the claims need to know about one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunFacts {
-    /// Run name (the preset name, or [`TORQUE_RUN`]).
+    /// Run name (the preset name, or [`crate::TORQUE_RUN`]).
     pub name: String,
     /// The scenario as run.
     pub scenario: Scenario,
@@ -182,7 +186,12 @@ fn per_axis(values: [f64; 3], unit: &str) -> String {
 /// condition (empty when the run tracks), or the divergence.
 pub fn tracking_failures(facts: &RunFacts) -> Result<Vec<String>, String> {
     let (m, _) = facts.metrics()?;
-    let s = &facts.scenario;
+    Ok(tracking_failures_of(&facts.scenario, m))
+}
+
+/// What fails the tracking criterion for metrics `m` of scenario `s`, one
+/// phrase per failing condition (empty when the run tracks).
+pub fn tracking_failures_of(s: &Scenario, m: &Metrics) -> Vec<String> {
     let mut fails = Vec::new();
     for (i, a) in m.axes.as_array().into_iter().enumerate() {
         let w = AXIS_WORDS[i];
@@ -224,7 +233,7 @@ pub fn tracking_failures(facts: &RunFacts) -> Result<Vec<String>, String> {
             }
         }
     }
-    Ok(fails)
+    fails
 }
 
 /// The tracking criterion in words, for `mission`.
@@ -253,67 +262,11 @@ fn bounds_and_rms(m: &Metrics) -> String {
     )
 }
 
-/// A claim whose run(s) are missing.
-fn not_evaluated(id: String, statement: String, criterion: String, missing: &str) -> Claim {
-    Claim {
-        id,
-        statement,
-        criterion,
-        measured: "—".into(),
-        verdict: Verdict::NotEvaluated,
-        reason: format!("run {missing} was not made"),
-    }
-}
-
-/// A claim that failed because a run diverged.
-fn diverged(id: String, statement: String, criterion: String, why: String) -> Claim {
-    Claim {
-        id,
-        statement,
-        criterion,
-        measured: why.clone(),
-        verdict: Verdict::DoesNotHold,
-        reason: why,
-    }
-}
-
 fn verdict(ok: bool) -> Verdict {
     if ok {
         Verdict::Holds
     } else {
         Verdict::DoesNotHold
-    }
-}
-
-/// A tracking claim on `run`: holds when the tracking criterion holds.
-fn tracking_claim(
-    run: Option<&RunFacts>,
-    name: &str,
-    id: String,
-    statement: String,
-    mission: Mission,
-) -> Claim {
-    let criterion = tracking_criterion(mission);
-    let Some(run) = run else {
-        return not_evaluated(id, statement, criterion, name);
-    };
-    match (tracking_failures(run), run.metrics()) {
-        (Ok(fails), Ok((m, _))) => {
-            let tracks = fails.is_empty();
-            Claim {
-                id,
-                statement,
-                criterion,
-                measured: bounds_and_rms(m),
-                verdict: verdict(tracks),
-                reason: if tracks {
-                    String::new()
-                } else {
-                    fails.join("; ")
-                },
-            }
-        }
-        (Err(why), _) | (_, Err(why)) => diverged(id, statement, criterion, why),
     }
 }
 
@@ -410,7 +363,7 @@ pub fn criteria_text() -> Vec<String> {
 }
 
 mod evaluate;
-pub use evaluate::evaluate;
+pub use evaluate::{evaluate, evaluate_spec, specs, ClaimSpec, Completed, Criterion, Finding};
 
 #[cfg(test)]
 mod verdict_tests;
@@ -418,6 +371,7 @@ mod verdict_tests;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::campaign::TORQUE_RUN;
     use hexadob_sim::AxisMetrics;
 
     pub(super) fn facts(name: &str, bound: [f64; 3], rms: [f64; 3]) -> RunFacts {
@@ -561,6 +515,70 @@ mod tests {
         assert!(c.iter().all(|c| c.id.starts_with("paper.")));
         let ids: std::collections::HashSet<_> = c.iter().map(|c| c.id.as_str()).collect();
         assert_eq!(ids.len(), c.len(), "ids are unique");
+    }
+
+    #[test]
+    fn the_table_handles_missing_and_diverged_runs_once() {
+        let diverged = |name: &str| {
+            let mut run = facts(name, [0.0; 3], [0.0; 3]);
+            run.outcome = Outcome::Diverged {
+                t_s: 1.5,
+                reason: "attitude beyond 90°".into(),
+            };
+            run
+        };
+        // Case 1 made, Case 2 missing: a two-run claim names the missing one.
+        let c1 = facts("paper-case1-hover", [1e-3; 3], [1e-3; 3]);
+        let claims = evaluate(Half::Paper, std::slice::from_ref(&c1));
+        let inc = claim(&claims, "paper.case2.hover.increased");
+        assert_eq!(inc.verdict, Verdict::NotEvaluated);
+        assert_eq!(inc.reason, "run paper-case2-hover was not made");
+        assert_eq!(inc.measured, "—");
+        // Case 2 diverged: "insufficient" holds (a divergence proves it),
+        // with the divergence as the measurement and no reason; "increased"
+        // does not hold, for that reason.
+        let claims = evaluate(Half::Paper, &[c1, diverged("paper-case2-hover")]);
+        let ins = claim(&claims, "paper.case2.hover.insufficient");
+        assert_eq!(ins.verdict, Verdict::Holds);
+        assert!(
+            ins.measured.contains("diverged at t = 1.500 s"),
+            "{}",
+            ins.measured
+        );
+        assert!(ins.reason.is_empty());
+        let inc = claim(&claims, "paper.case2.hover.increased");
+        assert_eq!(inc.verdict, Verdict::DoesNotHold);
+        assert_eq!(inc.reason, inc.measured);
+        assert!(
+            inc.reason.starts_with("paper-case2-hover diverged"),
+            "{}",
+            inc.reason
+        );
+        // Every spec of the table becomes one claim, in order, with its id.
+        for half in [Half::Paper, Half::Tuned] {
+            let ids: Vec<String> = specs(half).into_iter().map(|s| s.id).collect();
+            let claims: Vec<String> = evaluate(half, &[]).into_iter().map(|c| c.id).collect();
+            assert_eq!(ids, claims);
+            assert!(evaluate(half, &[])
+                .iter()
+                .all(|c| c.verdict == Verdict::NotEvaluated));
+        }
+    }
+
+    #[test]
+    fn an_estimate_without_recorded_samples_is_not_evaluated() {
+        let mut run = facts("tuned-case3-hover", [1e-6; 3], [1e-6; 3]);
+        if let Outcome::Completed { vs_w, .. } = &mut run.outcome {
+            *vs_w = None;
+        }
+        let claims = evaluate(Half::Tuned, &[run]);
+        let c = claim(&claims, "tuned.case3.hover.dhat-w");
+        assert_eq!(c.verdict, Verdict::NotEvaluated);
+        assert_eq!(c.reason, "nothing was recorded");
+        assert_eq!(
+            claim(&claims, "tuned.case3.hover.dhat-delta").verdict,
+            Verdict::Holds
+        );
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! payoff criterion, so that a verdict stuck on one answer fails.
 
 use super::*;
+use crate::campaign::{preset_name, TORQUE_RUN};
 
 /// One run's facts with the same numbers on every axis, except `bound`.
 struct Spec {
