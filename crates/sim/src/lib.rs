@@ -56,7 +56,6 @@ pub mod scenario;
 pub mod sensors;
 mod series;
 pub mod toml_input;
-pub mod tuning;
 mod validation;
 pub mod vehicle;
 

@@ -4,6 +4,7 @@
 //! |---|---|
 //! | [`presets`] | the built-in scenario files |
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
+//! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!
@@ -14,6 +15,7 @@
 pub mod campaign;
 pub mod claims;
 pub mod presets;
+pub mod tuning;
 pub mod vs_w;
 
 pub use campaign::{campaign, CampaignRun, Half, Mission, RunId, TORQUE_RUN};

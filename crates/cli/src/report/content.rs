@@ -255,7 +255,7 @@ fn parameters(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
         &format!("{}-parameters", half.id()),
     );
     if half == Half::Tuned {
-        doc.para("The tuned design keeps the paper's structure (LQR of eqs. 20–23 on the same error model, observer of eqs. 31–34) and changes its numbers: LQR weights by Bryson's rule from acceptable errors and the rotors' authority around hover, observer bandwidths by the Remark 10 procedure, and a plant with rotor speed limits and motor lag (`crates/sim/src/tuning.rs`). The scenarios' own descriptions:");
+        doc.para("The tuned design keeps the paper's structure (LQR of eqs. 20–23 on the same error model, observer of eqs. 31–34) and changes its numbers: LQR weights by Bryson's rule from acceptable errors and the rotors' authority around hover, observer bandwidths by the Remark 10 procedure, and a plant with rotor speed limits and motor lag (`crates/study/src/tuning.rs`). The scenarios' own descriptions:");
         doc.list(
             runs.iter()
                 .map(|r| format!("`{}`: {}", r.facts.name, r.facts.scenario.description))

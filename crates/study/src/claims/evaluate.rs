@@ -557,7 +557,7 @@ fn pays_off(r: &[Completed<'_>]) -> Finding {
                 })
                 .collect();
             let mut why = format!(
-                "below {}× on {}; the Remark 10 sweep stopped raising g where sensor noise or rotor saturation took over (crates/sim/src/tuning.rs)",
+                "below {}× on {}; the Remark 10 sweep stopped raising g where sensor noise or rotor saturation took over (crates/study/src/tuning.rs)",
                 num(PAYOFF_FACTOR),
                 parts.join("; ")
             );

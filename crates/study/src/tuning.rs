@@ -79,14 +79,12 @@
 //! at most 0.2 % of the steps: 10× on every axis is not reached with this
 //! noise and these rotors (`tests/tuning.rs` has the numbers and reasons).
 
-use crate::controllers::ControllerDesign;
-use crate::error::{require_each, require_positive, SimError};
-use crate::run::Simulation;
-use crate::scenario::{ControllerKind, Scenario};
-use crate::vehicle::VehicleParams;
 use hexadob_control::mixer::effectiveness;
 use hexadob_control::RotorGeometry;
 use hexadob_design::error::Num;
+use hexadob_sim::error::{require_each, require_positive, SimError};
+use hexadob_sim::scenario::{ControllerKind, Scenario};
+use hexadob_sim::{ControllerDesign, Simulation, VehicleParams};
 use nalgebra::{Complex, Matrix3, SMatrix};
 
 /// The acceptable signal sizes and the rotor range that define the tuned LQR

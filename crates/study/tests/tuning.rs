@@ -1,23 +1,23 @@
-//! The tuned design beside the literal one (`hexadob_sim::tuning`,
+//! The tuned design beside the literal one (`hexadob_study::tuning`,
 //! `presets/tuned-*.toml`): Bryson's rule for the LQR weights, the Remark 10
 //! observer sweep, and what the observer buys on the tuned presets.
 
 use hexadob_control::mixer::effectiveness;
 use hexadob_control::{Mixer, MixerLimits, RotorGeometry};
 use hexadob_sim::scenario::{ActuatorModel, ControllerKind, ReferenceKind};
-use hexadob_sim::tuning::{
+use hexadob_sim::{ControllerDesign, Metrics, Scenario, SimError, Simulation, VehicleParams};
+use hexadob_study::tuning::{
     axis_closed_loop_poles, bryson_weights, hexarotor_pseudo_inverse, hover_headroom_rad2_s2,
     max_axis_input_rad2_s2, remark10_sweep, remark10_sweep_with, remark10_tune_each, shortened,
     BrysonSpec, GGrid, StopReason, StopRule, SweepRow, SweepTarget,
 };
-use hexadob_sim::{ControllerDesign, Metrics, Scenario, SimError, Simulation, VehicleParams};
 use nalgebra::{Complex, Matrix4, Vector3, Vector4};
 
-const CASE2_HOVER: &str = include_str!("../../study/presets/tuned-case2-hover.toml");
-const CASE3_HOVER: &str = include_str!("../../study/presets/tuned-case3-hover.toml");
-const CASE2_AGGRESSIVE: &str = include_str!("../../study/presets/tuned-case2-aggressive.toml");
-const CASE3_AGGRESSIVE: &str = include_str!("../../study/presets/tuned-case3-aggressive.toml");
-const PAPER_CASE3_HOVER: &str = include_str!("../../study/presets/paper-case3-hover.toml");
+const CASE2_HOVER: &str = include_str!("../presets/tuned-case2-hover.toml");
+const CASE3_HOVER: &str = include_str!("../presets/tuned-case3-hover.toml");
+const CASE2_AGGRESSIVE: &str = include_str!("../presets/tuned-case2-aggressive.toml");
+const CASE3_AGGRESSIVE: &str = include_str!("../presets/tuned-case3-aggressive.toml");
+const PAPER_CASE3_HOVER: &str = include_str!("../presets/paper-case3-hover.toml");
 
 const PRESETS: [(&str, &str); 4] = [
     ("tuned-case2-hover", CASE2_HOVER),
@@ -482,7 +482,7 @@ fn row(g: [f64; 3], bound: f64, rms: f64, limit: f64) -> SweepRow {
 fn synthetic(
     curve: &[(f64, f64, f64)],
     stop: &StopRule,
-) -> Result<hexadob_sim::tuning::SweepResult, SimError> {
+) -> Result<hexadob_study::tuning::SweepResult, SimError> {
     let values: Vec<f64> = (0..curve.len()).map(|k| 1.0 + k as f64).collect();
     let grid = GGrid::Explicit(values);
     remark10_sweep_with(SweepTarget::Axis(0), [1.0, 7.0, 9.0], &grid, stop, |g| {
