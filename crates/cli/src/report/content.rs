@@ -3,9 +3,9 @@
 //! (its scenario, design or metrics) and is printed with
 //! [`hexadob_study::claims::num`]; nothing is typed in.
 
-use super::document::Document;
 use super::paper_figures::PaperFigure;
 use hexadob_design::robustness::DeltaG;
+use hexadob_report::Document;
 use hexadob_sim::scenario::{ActuatorModel, ControllerKind, ReferenceKind};
 use hexadob_sim::{ControllerDesign, Entry, Metrics, Scenario};
 use hexadob_study::campaign::{preset_name, Half, Mission, TORQUE_RUN};

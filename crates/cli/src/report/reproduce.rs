@@ -1,13 +1,11 @@
 //! The report of `hexadob reproduce`: the paper's section 5 as this
 //! implementation produces it, beside what the paper claims (the claims,
-//! their criteria and verdicts are `hexadob_study::claims`).
+//! their criteria and verdicts are `hexadob_study::claims`; the document
+//! model and its Markdown and HTML writers are `hexadob-report`).
 //!
 //! | module | holds |
 //! |---|---|
 //! | [`content`] | the report's text, tables and figures, built from the runs |
-//! | [`document`] | the document model shared by both renderings |
-//! | [`markdown`] | `report.md` |
-//! | [`html`] | `report.html`, self-contained |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
 //!
 //! (This directory is loaded with a `#[path]` attribute from `main.rs`
@@ -15,7 +13,4 @@
 //! module name `report`.)
 
 pub mod content;
-pub mod document;
-pub mod html;
-pub mod markdown;
 pub mod paper_figures;

@@ -1,6 +1,6 @@
 //! A small document model for the reproduce report, rendered twice: as
-//! Markdown (`report.md`, [`super::markdown`]) and as self-contained HTML
-//! (`report.html`, [`super::html`]), so that both carry the same text and
+//! Markdown (`report.md`, [`crate::markdown`]) and as self-contained HTML
+//! (`report.html`, [`crate::html`]), so that both carry the same text and
 //! numbers.
 //!
 //! Text is plain Unicode with three inline marks, written as in Markdown:

@@ -1,7 +1,7 @@
 //! `report.md`: the report document as GitHub-flavoured Markdown. Figures
 //! are linked (`figures/fig05.svg`, with the PNG beside it), not embedded.
 
-use super::document::{Block, Document};
+use crate::document::{Block, Document};
 
 /// Escapes what would break a table cell: `|` and line breaks.
 fn cell(text: &str) -> String {

@@ -3,7 +3,7 @@
 //! from the network or from other files (links to the run files still work
 //! when the page sits in its folder).
 
-use super::document::{inlines, Block, Document, Inline};
+use crate::document::{inlines, Block, Document, Inline};
 
 const STYLE: &str = "
 body { font-family: 'DejaVu Sans', Verdana, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; line-height: 1.45; color: #111; }
