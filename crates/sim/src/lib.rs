@@ -68,7 +68,6 @@ pub mod sensors;
 mod series;
 pub mod stats;
 pub mod toml_input;
-pub mod tuning;
 mod validation;
 pub mod vehicle;
 

@@ -27,13 +27,13 @@ use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
 use crate::reproduce_report::content::{self, RenderedFigure, ReportInput, RunRecord};
 use crate::reproduce_report::paper_figures::PaperFigure;
-use crate::reproduce_report::{html, markdown};
 use crate::scenario_source::sim_error;
 use crate::trace_buffer::TraceBuffer;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
 use hexadob_plot::{render_png, render_svg};
+use hexadob_report::{html, markdown};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{Entry, Scenario, SimError, Simulation};
 use hexadob_study::campaign;
@@ -203,7 +203,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
 }
 
 /// The runs of `halves`, in report order: the campaign of section 5
-/// ([`hexadob_study::campaign`]).
+/// ([`hexadob_study::campaign()`]).
 fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
     let runs = campaign(halves, duration_s).context("cannot build the runs of section 5")?;
     Ok(runs
