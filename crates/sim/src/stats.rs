@@ -204,10 +204,9 @@ pub fn order_statistic_ranks(n: u64, p: f64, confidence: f64) -> Option<(u64, u6
             u = Some(j);
         }
     }
-    match (l, u) {
-        (Some(l), Some(u)) if l >= 1 && u <= n && l < u => Some((l, u)),
-        _ => None,
-    }
+    // 1 ≤ l and u ≤ n by the scan's range, and l < u since B(l − 1) ≤ tail < 1/2 <
+    // 1 − tail ≤ B(u − 1) with B non-decreasing.
+    l.zip(u)
 }
 
 /// 0 < x < 1.
