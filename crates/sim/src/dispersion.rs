@@ -217,7 +217,7 @@ impl DispersionSpec {
                     return Err(SimError::invalid(
                         key("low"),
                         format!(
-                            "[{}, {}] must be a finite interval within 37 standard deviations of the mean {}",
+                            "[{}, {}] must have a finite end and reach within 37 standard deviations of the mean {}",
                             Num(low),
                             Num(high),
                             Num(mean)

@@ -170,7 +170,25 @@ fn bad_dispersions_are_refused_naming_the_field_and_the_reason() {
                std_dev = 0.01
                low = 0.9
                high = 1.1"#,
-            "must be a finite interval within 37 standard deviations of the mean 0",
+            "[0.9, 1.1] must have a finite end and reach within 37 standard deviations of the mean 0",
+        ),
+        (
+            r#"field = "uncertainty.vehicle.inertia"
+               distribution = "truncated-normal"
+               mean = 2.0
+               std_dev = 0.01
+               low = 0.9
+               high = 1.1"#,
+            "[0.9, 1.1] must have a finite end and reach within 37 standard deviations of the mean 2",
+        ),
+        (
+            r#"field = "uncertainty.vehicle.inertia"
+               distribution = "truncated-normal"
+               mean = 1.0
+               std_dev = 0.01
+               low = -inf
+               high = inf"#,
+            "[-infinity, infinity] must have a finite end",
         ),
         (
             r#"field = "uncertainty.vehicle.inertia"
