@@ -608,3 +608,22 @@ fn a_drawn_combination_the_scenario_refuses_names_the_run() {
     }
     assert!(refused > 0 && refused < 40, "{refused}");
 }
+
+/// A truncated normal up to 37 σ from its mean is accepted, and draws there.
+#[test]
+fn a_truncated_normal_at_37_sigma_is_drawn_in_its_interval() {
+    let s = with_dispersion(
+        r#"field = "disturbance.sine[0].phase_rad[2]"
+           distribution = "truncated-normal"
+           mean = 0.0
+           std_dev = 1.0
+           low = 37.0
+           high = 38.0"#,
+    )
+    .expect("37 sigma is within the limit");
+    let mc = MonteCarlo::new(&s, 1).unwrap();
+    for k in 0..8 {
+        let v = mc.draw(k).unwrap().values[0];
+        assert!((37.0..=38.0).contains(&v), "{v}");
+    }
+}
