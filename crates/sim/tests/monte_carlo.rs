@@ -170,7 +170,25 @@ fn bad_dispersions_are_refused_naming_the_field_and_the_reason() {
                std_dev = 0.01
                low = 0.9
                high = 1.1"#,
-            "must be a finite interval within 37 standard deviations of the mean 0",
+            "[0.9, 1.1] must have a finite end and reach within 37 standard deviations of the mean 0",
+        ),
+        (
+            r#"field = "uncertainty.vehicle.inertia"
+               distribution = "truncated-normal"
+               mean = 2.0
+               std_dev = 0.01
+               low = 0.9
+               high = 1.1"#,
+            "[0.9, 1.1] must have a finite end and reach within 37 standard deviations of the mean 2",
+        ),
+        (
+            r#"field = "uncertainty.vehicle.inertia"
+               distribution = "truncated-normal"
+               mean = 1.0
+               std_dev = 0.01
+               low = -inf
+               high = inf"#,
+            "[-infinity, infinity] must have a finite end",
         ),
         (
             r#"field = "uncertainty.vehicle.inertia"
@@ -596,4 +614,23 @@ fn a_drawn_combination_the_scenario_refuses_names_the_run() {
         }
     }
     assert!(refused > 0 && refused < 40, "{refused}");
+}
+
+/// A truncated normal up to 37 σ from its mean is accepted, and draws there.
+#[test]
+fn a_truncated_normal_at_37_sigma_is_drawn_in_its_interval() {
+    let s = with_dispersion(
+        r#"field = "disturbance.sine[0].phase_rad[2]"
+           distribution = "truncated-normal"
+           mean = 0.0
+           std_dev = 1.0
+           low = 37.0
+           high = 38.0"#,
+    )
+    .expect("37 sigma is within the limit");
+    let mc = MonteCarlo::new(&s, 1).unwrap();
+    for k in 0..8 {
+        let v = mc.draw(k).unwrap().values[0];
+        assert!((37.0..=38.0).contains(&v), "{v}");
+    }
 }
