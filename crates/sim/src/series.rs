@@ -255,6 +255,23 @@ mod tests {
         }
     }
 
+    /// A huge value followed by a small one: v0 + (v1 − v0)·frac cancels to 0 just before
+    /// the second sample (v1 − v0 rounds to −v0 and frac to 1), outside both samples; the
+    /// value is kept between them (inputs found by the `series` fuzz target).
+    #[test]
+    fn cancellation_stays_between_the_samples() {
+        let s = series(&[(-19.0, 1e308), (0.0, 300.0)]);
+        assert_eq!(
+            s.value(0f64.next_down()),
+            Vector3::new(300.0, -300.0, 150.0)
+        );
+        let big = 7.777e110;
+        let s = series(&[(-3.8e-307, big), (0.0, 3.0)]);
+        let w = s.value(0f64.next_down());
+        assert!(w[0] >= 3.0 && w[0] <= big, "{w}");
+        assert!(w[2] >= 1.5 && w[2] <= 0.5 * big, "{w}");
+    }
+
     /// Ordinary values keep the plain formula, bit for bit, and stay between the samples.
     #[test]
     fn ordinary_values_are_the_plain_interpolation() {
