@@ -11,7 +11,8 @@
 //!   response stays within max|p| ≤ A; its free response from a state set by
 //!   `reset_prefilter` (|r₀| ≤ A, |ṙ₀| ≤ W) adds at most A + τ·W/e to r and
 //!   W + A/(e·τ) to ṙ, and the forced ṙ is at most 2A/(e·τ). So
-//!   R = 2A + τ_max·W and Ṙ = W + 2A/τ_min bound both modes;
+//!   R = 2A + τ_max·W and Ṙ = W + 2A/τ_min bound both modes, and
+//!   |r̈_i| ≤ (A + R)/τ_i² + 2Ṙ/τ_i;
 //! - x1 = η − r: X1 = A + R;
 //! - x2 = W(η)·Ω − ṙ: with 1/cos θ floored at 1/cos θ_guard (Remark 5),
 //!   |η̇_i| ≤ W·(1 + 2S²/cos θ_guard), so X2 = W·(1 + 2S²/cos θ_guard) + Ṙ;
@@ -118,7 +119,19 @@ pub(crate) fn build<T: Real>(
                 tau_min = tau_min.min(t);
                 tau_max = tau_max.max(t);
             }
-            (2.0 * a + tau_max * w, w + 2.0 * a / tau_min)
+            let (r_max, r_dot_max) = (2.0 * a + tau_max * w, w + 2.0 * a / tau_min);
+            // r̈ = a²·(p − r) + 2a·ṙ (eq. 47), with |p − r| ≤ A + R and |ṙ| ≤ Ṙ.
+            for (i, t) in tau.iter().enumerate() {
+                let t = t.to_f64();
+                if !fits::<T>((a + r_max) / (t * t) + 2.0 * r_dot_max / t) {
+                    return Err(SettingsError::at(
+                        "prefilter.time_constant_s",
+                        i,
+                        "is so short that the reference's second derivative overflows within the envelope",
+                    ));
+                }
+            }
+            (r_max, r_dot_max)
         }
         None => (a, w),
     };

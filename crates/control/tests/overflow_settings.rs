@@ -133,3 +133,34 @@ fn overflowing_settings_are_refused_with_their_field_f64() {
 fn overflowing_settings_are_refused_with_their_field_f32() {
     cases::<f32>(f64::from(f32::MAX));
 }
+
+/// A prefilter time constant whose 1/τ² fits, with angles up to 10¹⁰ rad accepted: the
+/// reference's r̈ = (p − r)/τ² + … overflowed to ∞ for a setpoint of 10⁹ rad (found by
+/// the `controller` fuzz target); refused at build, naming the axis.
+fn short_prefilter_is_refused<T: Real>() {
+    let max = T::max_value().map_or(f64::MAX, T::to_f64);
+    let tau = (2.0 * hexadob_control::bounds::HEADROOM / max).sqrt();
+    let mut s = base::<T>();
+    s.envelope.max_abs_angle_rad = T::lit(1e10);
+    s.prefilter_time_constant_s = Some(Vector3::new(1.0, tau, 1.0).map(T::lit));
+    let e = refused(s);
+    assert_eq!(
+        (e.field, e.index),
+        ("prefilter.time_constant_s", Some(1)),
+        "{e}"
+    );
+    assert!(e.reason.contains("second derivative"), "{e}");
+    // A short but representable τ still builds in the same envelope.
+    s.prefilter_time_constant_s = Some(Vector3::new(1.0, 1e-3, 1.0).map(T::lit));
+    assert!(AttitudeController::new(s).is_ok());
+}
+
+#[test]
+fn a_prefilter_whose_second_derivative_overflows_is_refused_f64() {
+    short_prefilter_is_refused::<f64>();
+}
+
+#[test]
+fn a_prefilter_whose_second_derivative_overflows_is_refused_f32() {
+    short_prefilter_is_refused::<f32>();
+}
