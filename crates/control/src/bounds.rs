@@ -119,22 +119,23 @@ pub(crate) fn build<T: Real>(
                 tau_min = tau_min.min(t);
                 tau_max = tau_max.max(t);
             }
-            let (r_max, r_dot_max) = (2.0 * a + tau_max * w, w + 2.0 * a / tau_min);
-            // r̈ = a²·(p − r) + 2a·ṙ (eq. 47), with |p − r| ≤ A + R and |ṙ| ≤ Ṙ.
-            for (i, t) in tau.iter().enumerate() {
-                let t = t.to_f64();
-                if !fits::<T>((a + r_max) / (t * t) + 2.0 * r_dot_max / t) {
-                    return Err(SettingsError::at(
-                        "prefilter.time_constant_s",
-                        i,
-                        "is so short that the reference's second derivative overflows within the envelope",
-                    ));
-                }
-            }
-            (r_max, r_dot_max)
+            (2.0 * a + tau_max * w, w + 2.0 * a / tau_min)
         }
         None => (a, w),
     };
+    // r̈ = a²·(p − r) + 2a·ṙ (eq. 47), with |p − r| ≤ A + R and |ṙ| ≤ Ṙ.
+    if let Some(tau) = &s.prefilter_time_constant_s {
+        for (i, t) in tau.iter().enumerate() {
+            let t = t.to_f64();
+            if !fits::<T>((a + r_max) / (t * t) + 2.0 * r_dot_max / t) {
+                return Err(SettingsError::at(
+                    "prefilter.time_constant_s",
+                    i,
+                    "is so short that the reference's second derivative overflows within the envelope",
+                ));
+            }
+        }
+    }
     let x1 = a + r_max;
     let x2 = w * (1.0 + 2.0 * trig * trig / cos_guard) + r_dot_max;
     if !(fits::<T>(x1) && fits::<T>(x2) && fits::<T>(x1 * dt_max)) {

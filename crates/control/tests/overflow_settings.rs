@@ -150,9 +150,20 @@ fn short_prefilter_is_refused<T: Real>() {
         "{e}"
     );
     assert!(e.reason.contains("second derivative"), "{e}");
-    // A short but representable τ still builds in the same envelope.
-    s.prefilter_time_constant_s = Some(Vector3::new(1.0, 1e-3, 1.0).map(T::lit));
-    assert!(AttitudeController::new(s).is_ok());
+    // At the limit: |r̈| ≤ (A + R)/τ² + 2Ṙ/τ ≈ 7A/τ² (R = 2A + τW, Ṙ = W + 2A/τ) against
+    // the largest value over the headroom, L: refused at 1.2 L, built at 0.8 L (each of
+    // the two terms alone would be within L).
+    let (a, limit) = (1e10, max / hexadob_control::bounds::HEADROOM);
+    let at =
+        |share: f64| Some(Vector3::new(1.0, (7.0 * a / (share * limit)).sqrt(), 1.0).map(T::lit));
+    s.prefilter_time_constant_s = at(1.2);
+    assert_eq!(refused(s).index, Some(1));
+    s.prefilter_time_constant_s = at(0.8);
+    assert!(
+        AttitudeController::new(s).is_ok(),
+        "{:?}",
+        AttitudeController::new(s).err()
+    );
 }
 
 #[test]
