@@ -156,6 +156,9 @@ impl<T: Real> Prefilter<T> {
             let ah = a * h;
             let e = libm::exp(ah);
             let em1 = libm::expm1(ah);
+            // a·h·e → 0 as a·h → −∞, where e underflows to 0 first (a·h itself may be −∞:
+            // a step far longer than τ).
+            let ah_e = if e == 0.0 { 0.0 } else { ah * e };
             // Φ11 − 1 = e(1 − ah) − 1 = (e − 1) − ah·e; for small |ah| the two
             // terms cancel to −(ah)²/2 + ..., so use the series there.
             let d11 = if ah.abs() < 1e-2 {
@@ -163,12 +166,14 @@ impl<T: Real> Prefilter<T> {
                 // e(1 − x) − 1 = −x²/2 − x³/3 − x⁴/8 − x⁵/30 − ...
                 -x * x * (0.5 + x * (1.0 / 3.0 + x * (1.0 / 8.0 + x * (1.0 / 30.0 + x / 144.0))))
             } else {
-                em1 - ah * e
+                em1 - ah_e
             };
+            // −a²·h·e, or −a·(a·h·e) where a²·h overflows (it cannot: |a·h·e| ≤ 1/e).
+            let phi21 = -(a * a) * h * e;
             c.d11[i] = T::lit(d11);
             c.phi12[i] = T::lit(e * h);
-            c.phi21[i] = T::lit(-(a * a) * h * e);
-            c.d22[i] = T::lit(em1 + ah * e);
+            c.phi21[i] = T::lit(if phi21.is_finite() { phi21 } else { -a * ah_e });
+            c.d22[i] = T::lit(em1 + ah_e);
         }
         c
     }
@@ -177,6 +182,39 @@ impl<T: Real> Prefilter<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A step far longer than a short τ: a²·h and a·h overflow while e = exp(a·h) is 0,
+    /// and ∞·0 made ṙ NaN (found by the `controller` fuzz target). The filter settles at
+    /// the setpoint instead, and an ordinary τ on the other axes is unaffected.
+    #[test]
+    fn a_step_far_longer_than_tau_settles_finitely() {
+        for (tau0, h) in [
+            (1e-150, 1e10),
+            (1e-150, 1e-3),
+            (1e-300, 1e-3),
+            (1e-5, 1e300),
+        ] {
+            let mut f = Prefilter::<f64>::new(Vector3::new(tau0, 1.0, 2.0)).unwrap();
+            let p = Vector3::new(0.5, -0.25, 0.125);
+            for _ in 0..3 {
+                let out = f.step(&p, h);
+                assert!(
+                    out.r_rad.iter().all(|x: &f64| x.is_finite()),
+                    "{tau0} {h}: {out:?}"
+                );
+                assert!(
+                    out.r_dot_rad_s.iter().all(|x: &f64| x.is_finite()),
+                    "{tau0} {h}: {out:?}"
+                );
+            }
+            assert_eq!((f.r_rad[0], f.r_dot_rad_s[0]), (0.5, 0.0), "{tau0} {h}");
+            assert!(
+                f.r_rad.iter().all(|x: &f64| x.is_finite()),
+                "{tau0} {h}: {:?}",
+                f.r_rad
+            );
+        }
+    }
 
     /// Closed-form unit-step response of 1/(τs+1)²: 1 − (1 + t/τ)·e^(−t/τ).
     fn step_response(t: f64, tau: f64) -> (f64, f64, f64) {
