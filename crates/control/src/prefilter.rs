@@ -214,6 +214,17 @@ mod tests {
                 f.r_rad
             );
         }
+        // τ so short that a² overflows, with h/τ = 1/2 (e ≠ 0): ṙ(h) = (h/τ)/τ·e^(−h/τ) for a
+        // unit step from rest, as the closed form gives.
+        let (tau, h) = (1e-160, 5e-161);
+        let mut f = Prefilter::<f64>::new(Vector3::new(tau, 1.0, 1.0)).unwrap();
+        f.step(&Vector3::new(1.0, 0.0, 0.0), h);
+        let want = h / tau / tau * (-h / tau).exp();
+        assert!(
+            (f.r_dot_rad_s[0] / want - 1.0).abs() < 1e-12,
+            "{} vs {want}",
+            f.r_dot_rad_s[0]
+        );
     }
 
     /// Closed-form unit-step response of 1/(τs+1)²: 1 − (1 + t/τ)·e^(−t/τ).
