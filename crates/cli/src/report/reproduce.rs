@@ -6,6 +6,7 @@
 //! | module | holds |
 //! |---|---|
 //! | [`content`] | the report's text, tables and figures, built from the runs |
+//! | `parameters` | its parameter section: Tables 1–2 as run, K, poles, δ_G |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
 //!
 //! (This directory is loaded with a `#[path]` attribute from `main.rs`
@@ -14,3 +15,4 @@
 
 pub mod content;
 pub mod paper_figures;
+mod parameters;
