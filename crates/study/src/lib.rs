@@ -6,6 +6,7 @@
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
+//! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!
 //! Nothing here prints or touches files: the command reads and writes, this
@@ -14,6 +15,7 @@
 
 pub mod campaign;
 pub mod claims;
+pub mod montecarlo;
 pub mod presets;
 pub mod tuning;
 pub mod vs_w;
