@@ -50,6 +50,8 @@ enum Command {
     Design(commands::design::DesignArgs),
     /// Run one scenario; write its time series, metrics and figures to a directory.
     Simulate(commands::simulate::SimulateArgs),
+    /// Run a Monte Carlo campaign of a dispersed scenario: runs.csv, summary.json.
+    Montecarlo(commands::montecarlo::MonteCarloArgs),
     /// List the built-in scenarios, or print one as an editable file.
     Presets(commands::presets::PresetsArgs),
     /// Time a scenario's closed loop: controller steps per second, realtime factor.
@@ -74,6 +76,7 @@ fn main() -> ExitCode {
         Command::Lqr(args) => commands::lqr::run(&args),
         Command::Design(args) => commands::design::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Montecarlo(args) => commands::montecarlo::run(&args),
         Command::Presets(args) => commands::presets::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Reproduce(args) => commands::reproduce::run(&args),

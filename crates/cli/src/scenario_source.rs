@@ -20,7 +20,7 @@ use hexadob_sim::{Scenario, SimError, Simulation, TimeSeries};
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
-/// The scenario argument shared by `simulate` and `bench`: exactly one of a
+/// The scenario argument shared by `simulate`, `bench` and `montecarlo`: exactly one of a
 /// preset name or a scenario file.
 #[derive(Debug, Clone, Args)]
 #[group(required = true, multiple = false)]
@@ -218,14 +218,17 @@ fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
 impl LoadedScenario {
     /// A fresh simulation of the scenario (designs the controller).
     pub fn simulation(&self) -> anyhow::Result<Simulation> {
-        // One table per entry, as the simulation takes them; the copies live
-        // only until it has built its disturbance.
-        let series: Vec<TimeSeries> = self
-            .series_file_of_entry
+        // The copies live only until it has built its disturbance.
+        Simulation::new(&self.scenario, &self.series()).map_err(|e| sim_error(e, &self.origin))
+    }
+
+    /// One table per `[[disturbance.series]]` entry, in order, as a
+    /// simulation takes them.
+    pub fn series(&self) -> Vec<TimeSeries> {
+        self.series_file_of_entry
             .iter()
             .map(|&k| self.series_files[k].series.clone())
-            .collect();
-        Simulation::new(&self.scenario, &series).map_err(|e| sim_error(e, &self.origin))
+            .collect()
     }
 
     /// The scenario as a run folder stores it, and the files to store beside

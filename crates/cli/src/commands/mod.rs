@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod design;
 pub mod lqr;
+pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
 pub mod simulate;

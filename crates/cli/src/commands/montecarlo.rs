@@ -1,0 +1,259 @@
+//! `hexadob montecarlo (--preset NAME | SCENARIO.toml) --runs N [--seed S]
+//! [--shard I/N] --out DIR [--force]`: a Monte Carlo campaign of a scenario's
+//! `[[dispersion]]`s (issue 13), run on all cores by
+//! [`hexadob_study::montecarlo`], written as `runs.csv` (one row per run,
+//! streamed in run-index order), `summary.json` and `scenario.toml`.
+
+use crate::exit::{bad_input, bad_input_error};
+use crate::out_dir::{print_summary, OutputDir};
+use crate::progress;
+use crate::report::sig4;
+use crate::scenario_source::{sim_error, ScenarioArgs};
+use anyhow::Context as _;
+use clap::Args;
+use hexadob_sim::monte_carlo::{MonteCarlo, RunRow};
+use hexadob_sim::stats::{Interval, QuantileEstimate};
+use hexadob_study::montecarlo::{
+    run_campaign, CampaignError, CampaignSettings, CampaignSummary, Shard, METRICS,
+};
+use serde_json::{json, Value};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+
+/// Arguments of `hexadob montecarlo`.
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    /// The scenario, with its [[dispersion]] entries and [failure] criteria.
+    #[command(flatten)]
+    pub source: ScenarioArgs,
+    /// N, the campaign's runs (all shards together), 1 to 1000000.
+    #[arg(long, value_name = "N")]
+    pub runs: u64,
+    /// S, the campaign seed: run k draws from a seed derived from (S, k) alone.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Run only the runs k with k mod N = I - 1 (1-based I of N shards).
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+    /// Output folder (see `hexadob simulate --help`: a new one appears
+    /// complete or not at all; only hexadob's own files are replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Write into DIR even though it holds files hexadob did not write (they
+    /// are kept untouched; a file of the same name as one written is refused).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Parses `I/N`.
+fn parse_shard(text: &str) -> Result<Shard, String> {
+    let (i, n) = text
+        .split_once('/')
+        .ok_or_else(|| format!("expected I/N (e.g. 2/4), not {text:?}"))?;
+    let number = |s: &str, what: &str| {
+        s.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("the shard {what} {s:?} is not a whole number"))
+    };
+    let shard = Shard {
+        index: number(i, "index")?,
+        count: number(n, "count")?,
+    };
+    shard.validate().map_err(|e| match e {
+        CampaignError::BadShard(why) => why,
+        other => other.to_string(),
+    })?;
+    Ok(shard)
+}
+
+/// The header of `runs.csv`: run_index, seed, the dispersed field paths, the
+/// metrics of [`METRICS`], failed, diverged, diverged_at_s.
+pub fn runs_header(columns: &[String]) -> Vec<String> {
+    let mut header = vec!["run_index".to_owned(), "seed".to_owned()];
+    header.extend(columns.iter().cloned());
+    header.extend(METRICS.iter().map(|(name, _)| (*name).to_owned()));
+    header.extend(["failed", "diverged", "diverged_at_s"].map(str::to_owned));
+    header
+}
+
+/// One row of `runs.csv` (a diverged run's metrics are empty fields).
+pub fn runs_record(row: &RunRow) -> Vec<String> {
+    let mut record = vec![row.run_index.to_string(), row.seed.to_string()];
+    record.extend(row.dispersed.iter().map(f64::to_string));
+    match row.metrics() {
+        Some(m) => record.extend(METRICS.iter().map(|(_, get)| get(m).to_string())),
+        None => record.extend(METRICS.iter().map(|_| String::new())),
+    }
+    record.push(row.verdict.failed().to_string());
+    record.push(row.diverged().to_string());
+    record.push(row.diverged_at_s().map_or(String::new(), |t| t.to_string()));
+    record
+}
+
+fn interval(i: Option<Interval>) -> Value {
+    i.map_or(Value::Null, |i| json!({ "low": i.low, "high": i.high }))
+}
+
+fn quantile(q: &QuantileEstimate) -> Value {
+    json!({ "value": q.value, "interval_95": interval(q.interval_95) })
+}
+
+/// `summary.json`.
+pub fn summary_json(
+    summary: &CampaignSummary,
+    scenario_name: &str,
+    columns: &[String],
+) -> anyhow::Result<String> {
+    let metrics: serde_json::Map<String, Value> = summary
+        .metrics
+        .iter()
+        .map(|m| {
+            let value = m.summary.as_ref().map_or(Value::Null, |s| {
+                json!({
+                    "count": s.count,
+                    "p50": s.p50,
+                    "p95": quantile(&s.p95),
+                    "p99": quantile(&s.p99),
+                    "max": s.max,
+                })
+            });
+            (m.name.to_owned(), value)
+        })
+        .collect();
+    let s = &summary.settings;
+    let value = json!({
+        "scenario": scenario_name,
+        "scenario_sha256": summary.scenario_sha256,
+        "hexadob_version": summary.version,
+        "seed": s.seed,
+        "campaign_runs": s.runs,
+        "shard": { "index": s.shard.index, "count": s.shard.count },
+        "dispersed": columns,
+        "runs": summary.runs,
+        "failures": summary.failures,
+        "diverged": summary.diverged,
+        "failure_probability": summary.failure_probability,
+        "failure_probability_wilson_95": interval(summary.failure_wilson_95),
+        "metrics": metrics,
+        "vehicle_steps": summary.vehicle_steps,
+        "wall_time_s": summary.wall_time_s,
+        "vehicle_steps_per_s": summary.vehicle_steps_per_s,
+    });
+    let mut text = serde_json::to_string_pretty(&value).context("cannot encode the summary")?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// A campaign error as a CLI error: bad settings name their flag, a scenario
+/// the simulator refuses is bad input, a row that cannot be written is a
+/// failed run.
+fn campaign_error(e: CampaignError, origin: &str) -> anyhow::Error {
+    match e {
+        CampaignError::BadRuns { .. } | CampaignError::BadShard(_) => bad_input(format!("--{e}")),
+        CampaignError::Sim(e) => sim_error(e, origin),
+        CampaignError::Encode(_) => bad_input_error(e),
+        CampaignError::Sink { .. } => anyhow::Error::new(e).context("cannot write runs.csv"),
+    }
+}
+
+/// Runs `hexadob montecarlo`.
+pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
+    let loaded = args.source.load()?;
+    let settings = CampaignSettings {
+        runs: args.runs,
+        seed: args.seed,
+        shard: args.shard.unwrap_or(Shard::WHOLE),
+    };
+    // Bad settings or dispersions fail before the output folder is touched.
+    settings
+        .validate()
+        .map_err(|e| campaign_error(e, &loaded.origin))?;
+    let columns = MonteCarlo::new(&loaded.scenario, args.seed)
+        .map_err(|e| sim_error(e, &loaded.origin))?
+        .columns();
+    let out = OutputDir::prepare(&args.out, "montecarlo", args.force)?;
+    let dir = out.staging();
+    let cannot_write = || format!("cannot write the results to {}", args.out.display());
+
+    let file = File::create_new(dir.join("runs.csv")).with_context(cannot_write)?;
+    let mut csv = csv::Writer::from_writer(BufWriter::new(file));
+    csv.write_record(runs_header(&columns))
+        .with_context(cannot_write)?;
+    let total = settings.shard.run_indices(settings.runs).count();
+    let bar = progress::fraction_bar(format!("{} runs of {}", total, loaded.display_name));
+    let mut done = 0usize;
+    let result = run_campaign(&loaded.scenario, &loaded.series(), &settings, |row| {
+        csv.write_record(runs_record(row))?;
+        done += 1;
+        progress::set_fraction(&bar, done as f64 / total.max(1) as f64);
+        Ok(())
+    });
+    bar.finish_and_clear();
+    let summary = result.map_err(|e| campaign_error(e, &loaded.origin))?;
+    csv.flush().with_context(cannot_write)?;
+    drop(csv);
+
+    let (scenario, copies) = loaded.for_run_folder();
+    (|| {
+        let text = summary_json(&summary, &loaded.display_name, &columns)?;
+        std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
+        let toml = scenario
+            .to_toml_string()
+            .context("cannot encode the scenario")?;
+        std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
+        for (rel, bytes) in &copies {
+            let path = dir.join(rel);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)
+                    .with_context(|| format!("cannot create {}", parent.display()))?;
+            }
+            std::fs::write(&path, bytes)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        anyhow::Ok(())
+    })()
+    .with_context(cannot_write)?;
+    out.commit().with_context(cannot_write)?;
+
+    let p = summary.failure_probability.map_or("-".to_owned(), sig4);
+    let wilson = summary.failure_wilson_95.map_or(String::new(), |w| {
+        format!(" [{}, {}]", sig4(w.low), sig4(w.high))
+    });
+    print_summary(
+        &args.out,
+        &format!(
+            "{} ({}): {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.csv, summary.json, scenario.toml\n",
+            loaded.display_name,
+            loaded.origin,
+            summary.runs,
+            summary.failures,
+            summary.diverged,
+            sig4(summary.wall_time_s),
+            sig4(summary.vehicle_steps_per_s),
+            args.out.display(),
+        ),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_shard("2/4"), Ok(Shard { index: 2, count: 4 }));
+        assert_eq!(parse_shard(" 1 / 1 "), Ok(Shard::WHOLE));
+        for (text, needle) in [
+            ("2", "expected I/N"),
+            ("a/2", "index \"a\""),
+            ("1/b", "count \"b\""),
+            ("0/2", "index must be 1 to 2"),
+            ("3/2", "index must be 1 to 2, not 3"),
+            ("1/0", "count must be 1 to"),
+        ] {
+            let e = parse_shard(text).unwrap_err();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+    }
+}
