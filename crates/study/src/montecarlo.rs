@@ -284,6 +284,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn each_metric_reads_the_field_its_name_says() {
+        let m = RowMetrics {
+            ultimate_bound_deg: [1.0, 2.0, 3.0],
+            rms_err_deg: [4.0, 5.0, 6.0],
+            max_abs_err_deg: [7.0, 8.0, 9.0],
+            saturation_fraction: 10.0,
+        };
+        let names: Vec<&str> = METRICS.iter().map(|(n, _)| *n).collect();
+        let mut expected = Vec::new();
+        for quantity in ["ultimate_bound", "rms_err", "max_abs_err"] {
+            for axis in ["phi", "theta", "psi"] {
+                expected.push(format!("{quantity}_{axis}_deg"));
+            }
+        }
+        expected.push("saturation_fraction".to_owned());
+        assert_eq!(names, expected);
+        let values: Vec<f64> = METRICS.iter().map(|(_, get)| get(&m)).collect();
+        assert_eq!(values, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]);
+    }
+
+    #[test]
     fn shards_partition_the_runs_by_index_mod_count() {
         let s = Shard { index: 2, count: 3 };
         assert_eq!(s.run_indices(8).collect::<Vec<_>>(), [1, 4, 7]);

@@ -131,3 +131,21 @@ fn a_sink_error_stops_the_campaign_naming_the_run() {
         "disk full"
     );
 }
+
+#[test]
+fn each_metric_summary_is_the_statistics_of_its_column() {
+    let s = scenario();
+    // 100 completed runs: enough for a p95 interval (n ≥ 72), too few for p99's (n < 368).
+    let (rows, summary) = rows(&s, 100, Shard::WHOLE, 2);
+    for (m, (name, get)) in summary.metrics.iter().zip(METRICS) {
+        assert_eq!(m.name, name);
+        let column: Vec<f64> = rows.iter().map(|r| get(r.metrics().unwrap())).collect();
+        let expected = hexadob_sim::stats::summarize(&column).unwrap();
+        assert_eq!(m.summary.unwrap(), expected, "{name}");
+    }
+    let ub = summary.metrics[0].summary.unwrap();
+    let i = ub.p95.interval_95.unwrap();
+    assert!(i.low <= ub.p95.value && ub.p95.value <= i.high);
+    assert_eq!(ub.p99.interval_95, None);
+    assert!(ub.p50 < ub.p95.value && ub.p95.value <= ub.max);
+}
