@@ -49,9 +49,19 @@ pub fn wilson_interval(failures: u64, runs: u64, z: f64) -> Option<Interval> {
     let denominator = 1.0 + z2 / n;
     let centre = (p + z2 / (2.0 * n)) / denominator;
     let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denominator;
+    // At p = 0 (p = 1) the lower (upper) end is 0 (1) exactly: centre and half are
+    // then equal in exact arithmetic, and their rounded difference is not.
     Some(Interval {
-        low: (centre - half).max(0.0),
-        high: (centre + half).min(1.0),
+        low: if failures == 0 {
+            0.0
+        } else {
+            (centre - half).max(0.0)
+        },
+        high: if failures == runs {
+            1.0
+        } else {
+            (centre + half).min(1.0)
+        },
     })
 }
 
@@ -432,6 +442,25 @@ mod tests {
     use super::*;
     use rand::{RngCore, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// No failures: the interval starts at 0 exactly (not at a rounding residue
+    /// such as 7e-18); all failures: it ends at 1 exactly. The other end is
+    /// z²/(n + z²) from the closed form.
+    #[test]
+    fn wilson_ends_are_exact_at_no_and_all_failures() {
+        for n in [1_u64, 3, 20, 100, 2000, 1_000_000] {
+            let none = wilson_interval(0, n, Z_95).unwrap();
+            let all = wilson_interval(n, n, Z_95).unwrap();
+            let edge = Z_95 * Z_95 / (n as f64 + Z_95 * Z_95);
+            assert_eq!(none.low, 0.0, "0/{n}: {none:?}");
+            assert_eq!(all.high, 1.0, "{n}/{n}: {all:?}");
+            assert!((none.high - edge).abs() < 1e-12, "0/{n}: {none:?}");
+            assert!((all.low - (1.0 - edge)).abs() < 1e-12, "{n}/{n}: {all:?}");
+        }
+        // One failure is not the zero case: its lower end is positive.
+        assert!(wilson_interval(1, 20, Z_95).unwrap().low > 0.0);
+        assert!(wilson_interval(19, 20, Z_95).unwrap().high < 1.0);
+    }
 
     /// Newcombe (1998), Statistics in Medicine 17:857–872, Table I, method 3
     /// (Wilson score interval without continuity correction), to 4 decimals.
