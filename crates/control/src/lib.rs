@@ -139,6 +139,9 @@ pub trait Real: nalgebra::RealField + Copy {
 
     /// (sin, cos)(self) from `libm`.
     fn sin_cos_libm(self) -> (Self, Self);
+    /// The smallest positive normal number: below it a value keeps less than
+    /// full relative precision (a subnormal).
+    fn min_positive_normal() -> Self;
 }
 
 impl Real for f32 {
@@ -163,6 +166,11 @@ impl Real for f32 {
     fn sin_cos_libm(self) -> (Self, Self) {
         libm::sincosf(self)
     }
+
+    #[inline(always)]
+    fn min_positive_normal() -> Self {
+        f32::MIN_POSITIVE
+    }
 }
 
 impl Real for f64 {
@@ -186,5 +194,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos_libm(self) -> (Self, Self) {
         libm::sincos(self)
+    }
+
+    #[inline(always)]
+    fn min_positive_normal() -> Self {
+        f64::MIN_POSITIVE
     }
 }

@@ -106,7 +106,10 @@ pub struct MixerLimits<T: Real> {
 }
 
 impl<T: Real> MixerLimits<T> {
-    /// Checks 0 ≤ ω_min < ω_max, both finite.
+    /// Checks 0 ≤ ω_min < ω_max, both finite, and that the scalar type holds
+    /// the mixer's numbers: ω_max² a normal number (a subnormal square would
+    /// round the rotor range by more than its relative precision) and
+    /// 2·6·ω_max², the collective cap, finite.
     pub fn validate(&self) -> Result<(), SettingsError> {
         if !(self.speed_min_rad_s.is_finite() && self.speed_min_rad_s >= T::zero()) {
             return Err(SettingsError::new(
@@ -120,9 +123,28 @@ impl<T: Real> MixerLimits<T> {
                 "must be finite and greater than speed_min_rad_s",
             ));
         }
+        let hi = self.speed_max_rad_s * self.speed_max_rad_s;
+        if !(hi >= T::min_positive_normal()) {
+            return Err(SettingsError::new(
+                "mixer.speed_max_rad_s",
+                "is too small for the scalar type: its square must be a normal number \
+                 (at least 1.09e-19 rad/s in f32, 1.50e-154 rad/s in f64)",
+            ));
+        }
+        if !(T::lit(COLLECTIVE_CAP) * hi).is_finite() {
+            return Err(SettingsError::new(
+                "mixer.speed_max_rad_s",
+                "is too large for the scalar type: 12·ω_max² must be finite \
+                 (at most 5.32e18 rad/s in f32, 3.87e153 rad/s in f64)",
+            ));
+        }
         Ok(())
     }
 }
+
+/// Requested collectives are clipped to ±this times ω_max² (twice the most the
+/// six rotors give).
+const COLLECTIVE_CAP: f64 = 2.0 * ROTORS as f64;
 
 /// The outcome of one allocation. Never an error: limits are enforced and reported.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -220,13 +242,19 @@ impl<T: Real> Mixer<T> {
             }
             authority[axis] = if most > -least { most } else { -least };
         }
+        if !authority.iter().all(|a| a.is_finite()) {
+            return Err(SettingsError::new(
+                "mixer.geometry",
+                "the torque authority (arm ratios times ω_max², eq. 10) overflows the scalar type",
+            ));
+        }
         Ok(Self {
             m,
             m_pinv,
             limits,
             omega_sq_min: lo,
             omega_sq_max: hi,
-            u_t_cap: T::lit(2.0 * ROTORS as f64) * hi,
+            u_t_cap: T::lit(COLLECTIVE_CAP) * hi,
             authority,
         })
     }

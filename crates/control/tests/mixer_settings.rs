@@ -34,6 +34,73 @@ fn limits_are_refused_naming_the_field() {
     assert_eq!(limits(1000.0, 1000.5).validate(), Ok(()));
 }
 
+/// ω_max whose square the scalar type cannot hold as the mixer needs it is
+/// refused: a subnormal ω_max² (found by the `controller` fuzz target: in f32,
+/// ω_max = 1.03e-22 rad/s gave ω² = 1.1e-44 against ω_max² = 1.06e-44 in f64)
+/// and a collective cap 12·ω_max² that overflows; the stated limits are the
+/// boundary.
+#[test]
+fn speeds_the_scalar_type_cannot_square_are_refused() {
+    fn check<T: hexadob_control::Real>(ok: &[f64], refused: &[(f64, &str)]) {
+        let limits = |hi: f64| MixerLimits {
+            speed_min_rad_s: T::zero(),
+            speed_max_rad_s: T::lit(hi),
+        };
+        for &hi in ok {
+            assert_eq!(limits(hi).validate(), Ok(()), "ω_max {hi:e}");
+            assert!(Mixer::new(&RotorGeometry::hexarotor_eq9(), limits(hi)).is_ok());
+        }
+        for &(hi, needle) in refused {
+            let e = limits(hi).validate().unwrap_err();
+            assert_eq!(e.field, "mixer.speed_max_rad_s", "ω_max {hi:e}");
+            assert!(e.reason.contains(needle), "ω_max {hi:e}: {}", e.reason);
+            let e = Mixer::new(&RotorGeometry::hexarotor_eq9(), limits(hi)).unwrap_err();
+            assert_eq!(e.field, "mixer.speed_max_rad_s");
+        }
+    }
+    check::<f32>(
+        &[1.09e-19, 1.0, 4000.0, 5.32e18],
+        &[
+            (1.03e-22, "at least 1.09e-19 rad/s in f32"),
+            (1.08e-19, "too small"),
+            (5.33e18, "at most 5.32e18 rad/s in f32"),
+            (1.5e19, "too large"),
+        ],
+    );
+    check::<f64>(
+        &[1.50e-154, 1e-100, 1e100, 3.87e153],
+        &[
+            (1.49e-154, "1.50e-154 rad/s in f64"),
+            (1e-160, "too small"),
+            (3.88e153, "3.87e153 rad/s in f64"),
+            (1e200, "too large"),
+        ],
+    );
+}
+
+/// A geometry whose torques, at full speed, overflow the scalar type is refused
+/// at build, not found as ∞ in a command.
+#[test]
+fn geometry_whose_authority_overflows_is_refused() {
+    let mut g = RotorGeometry::<f64>::hexarotor_eq9();
+    g.arm_ratio = [1e6; 6];
+    // 12·ω_max² = 1.08e308 is finite; the torques reach 1e6·9e306.
+    let limits = MixerLimits {
+        speed_min_rad_s: 0.0,
+        speed_max_rad_s: 3e153,
+    };
+    assert_eq!(limits.validate(), Ok(()));
+    let e = Mixer::new(&g, limits).unwrap_err();
+    assert_eq!((e.field, e.index), ("mixer.geometry", None), "{e}");
+    assert!(e.reason.contains("overflows"), "{e}");
+    // The same layout with speeds it can hold builds.
+    let limits = MixerLimits {
+        speed_min_rad_s: 0.0,
+        speed_max_rad_s: 3e150,
+    };
+    assert!(Mixer::new(&g, limits).is_ok());
+}
+
 /// One change to the eq. 9 layout.
 type Edit = fn(&mut RotorGeometry<f64>);
 
