@@ -1,7 +1,7 @@
-//! The `hexadob` command. A thin binary: parsing, files, reports and progress
-//! live here; every bit of control and simulation logic lives in the
-//! libraries, and figures are drawn by `hexadob-plot` (this crate turns runs
-//! into figure data and writes the files).
+//! The `hexadob` command. A thin binary: arguments, dispatch, atomic output
+//! folders and progress live here; control and simulation logic lives in the
+//! libraries, what the reports and figures say in `hexadob-report`, and
+//! figures are drawn by `hexadob-plot` (this crate writes the files).
 //!
 //! Exit codes: 0 success, 1 a run that failed (diverged, could not write its
 //! output; or wrote its output but could not print its summary, which the
@@ -22,14 +22,10 @@ mod out_dir;
 mod output;
 mod presets;
 mod progress;
-mod report;
-#[path = "report/reproduce.rs"]
-mod reproduce_report;
-mod run_figures;
 mod scenario_source;
 mod signals;
 mod staging;
-mod trace_buffer;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -483,7 +483,7 @@ impl Drop for OutputDir {
 /// that the output is complete: `output written to DIR; could not print the
 /// summary: No space left on device`. A closed pipe is not an error.
 pub fn print_summary(out: &Path, text: &str) -> anyhow::Result<()> {
-    crate::report::print(text).map_err(|e| {
+    crate::stdout::print(text).map_err(|e| {
         anyhow!(
             "output written to {}; could not print the summary: {}",
             out.display(),

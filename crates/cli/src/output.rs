@@ -1,5 +1,5 @@
 //! The files of a run: `timeseries.csv`, `metrics.json`, `scenario.toml` and
-//! the figures of [`crate::run_figures`].
+//! the figures of [`hexadob_report::run_figures`].
 //!
 //! The time series is streamed: [`RunRecorder`] is the run's sample sink and
 //! writes each recorded sample as a CSV row as the simulation makes it (a csv
@@ -11,9 +11,9 @@
 //! the CSV back gives the recorded values bit for bit.
 
 use crate::figure_files::write_figure;
-use crate::run_figures::run_figures;
-use crate::trace_buffer::TraceBuffer;
 use anyhow::Context as _;
+use hexadob_report::run_figures::run_figures;
+use hexadob_report::TraceBuffer;
 use hexadob_sim::run::{SampleSink, SinkError, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
 use hexadob_sim::{Metrics, Sample, Scenario};
 use std::fmt::Write as _;
@@ -244,7 +244,7 @@ mod tests {
                 timeseries_csv(&samples, rotors).unwrap()
             );
             assert_eq!(seen, samples.len());
-            let (t, _) = figures.trace(crate::trace_buffer::Channel::Err(1));
+            let (t, _) = figures.trace(hexadob_report::trace_buffer::Channel::Err(1));
             assert_eq!(t.len(), samples.len());
             // An existing file is never overwritten.
             assert!(RunRecorder::create(&path, rotors).is_err());

@@ -1,16 +1,26 @@
-//! Documents: one model, two writers.
+//! Documents: one model, two writers, and what hexadob's reports say.
 //!
 //! | module | holds |
 //! |---|---|
 //! | [`document`] | the document model (headings, paragraphs, tables, figures, inline markup) |
 //! | [`markdown`] | the model as Markdown, figures linked |
 //! | [`html`] | the model as one self-contained HTML page, figures embedded |
+//! | [`trace_buffer`] | a run's recorded samples as its figures need them, in bounded memory |
+//! | [`run_figures`] | the figures of one run (attitude, errors, inputs, disturbance, rotors) |
+//! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
+//! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
 //!
-//! The writers return text; the caller writes the files.
+//! The writers and builders return text, documents and figures; nothing here
+//! prints or touches files: the caller writes them.
 #![forbid(unsafe_code)]
 
 pub mod document;
 pub mod html;
 pub mod markdown;
+pub mod reproduce;
+pub mod run_figures;
+pub mod terminal;
+pub mod trace_buffer;
 
 pub use document::Document;
+pub use trace_buffer::TraceBuffer;

@@ -3,8 +3,35 @@
 //! w·scale, and the same difference after a trailing moving average over [`SMOOTHING_S`] —
 //! holding only the moving average's window, bit for bit the numbers the whole series gives.
 
-use hexadob_sim::Sample;
+use hexadob_sim::{Entry, Sample, Scenario};
+use nalgebra::Vector3;
 use std::collections::VecDeque;
+
+/// The factor that puts w in the units of u (see [`VsW`]): 1 at the input,
+/// 1/(J·V) of the true vehicle for a torque; `v_true` is the true input gain
+/// s∘V of the scenario's vehicle.
+pub fn w_scale(scenario: &Scenario, v_true: &Vector3<f64>) -> [f64; 3] {
+    match scenario.disturbance.entry {
+        Entry::Input => [1.0; 3],
+        Entry::Torque => {
+            let j = scenario
+                .vehicle
+                .scaled(&scenario.uncertainty.vehicle)
+                .inertia_diag_kg_m2();
+            std::array::from_fn(|i| 1.0 / (j[i] * v_true[i]))
+        }
+    }
+}
+
+/// Whether the scenario has an external disturbance w to compare Δ̂ with.
+pub fn has_external_disturbance(scenario: &Scenario) -> bool {
+    let d = &scenario.disturbance;
+    !(d.sine.is_empty()
+        && d.constant.is_empty()
+        && d.step.is_empty()
+        && d.gust.is_empty()
+        && d.series.is_empty())
+}
 
 /// Δ̂ compared with the external disturbance w, from the recorded samples
 /// (`timeseries.csv` columns `dhat_*` and `w_*`), per axis, in the units of u.
@@ -187,6 +214,60 @@ impl VsWAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn torque_scale_is_one_over_j_v() {
+        let mut s = Scenario::default();
+        let v = Vector3::new(2.0, 4.0, 8.0);
+        assert_eq!(w_scale(&s, &v), [1.0; 3]);
+        s.disturbance.entry = Entry::Torque;
+        let j = s.vehicle.inertia_kg_m2;
+        let k = w_scale(&s, &v);
+        for i in 0..3 {
+            assert!((k[i] * j[i] * v[i] - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn any_one_component_of_w_is_an_external_disturbance() {
+        use hexadob_sim::disturbance::{
+            ConstantSpec, DisturbanceSettings, GustSpec, SeriesSpec, SineSpec, StepSpec,
+        };
+        let mut s = Scenario {
+            disturbance: DisturbanceSettings::default(),
+            ..Scenario::default()
+        };
+        assert!(!has_external_disturbance(&s));
+        let one_each: [fn(&mut DisturbanceSettings); 5] = [
+            |d| d.sine.push(SineSpec::eq48()),
+            |d| d.constant.push(ConstantSpec { value: [1.0; 3] }),
+            |d| {
+                d.step.push(StepSpec {
+                    time_s: 1.0,
+                    value: [1.0; 3],
+                })
+            },
+            |d| {
+                d.gust.push(GustSpec {
+                    std_dev: [1.0; 3],
+                    correlation_time_s: [1.0; 3],
+                    seed: 0,
+                    sample_period_s: 0.01,
+                })
+            },
+            |d| {
+                d.series.push(SeriesSpec {
+                    file: "w.csv".into(),
+                })
+            },
+        ];
+        for add in one_each {
+            let mut d = DisturbanceSettings::default();
+            add(&mut d);
+            s.disturbance = d;
+            assert!(has_external_disturbance(&s), "{:?}", s.disturbance);
+        }
+    }
 
     /// The whole-series computation the accumulator replaced, kept as its reference.
     mod reference {

@@ -1,9 +1,10 @@
 //! `hexadob bench (--preset NAME | SCENARIO.toml) [--json] [--repeat N]`:
 //! times the scenario's closed loop (nothing recorded, nothing written).
 
-use crate::report::{print, sig4};
 use crate::scenario_source::{sim_error, ScenarioArgs};
+use crate::stdout::print;
 use clap::Args;
+use hexadob_report::terminal::sig4;
 use hexadob_sim::NoRecording;
 use serde::Serialize;
 

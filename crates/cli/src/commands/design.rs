@@ -5,7 +5,7 @@
 use crate::exit::{bad_input, bad_input_error};
 use crate::input_file::{read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use crate::presets;
-use crate::report::print;
+use crate::stdout::print;
 use clap::Args;
 use hexadob_design::error::fmt_num;
 use hexadob_design::robustness::L1Settings;

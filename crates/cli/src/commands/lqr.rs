@@ -11,7 +11,7 @@
 
 use crate::exit::bad_input;
 use crate::input_file::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
-use crate::report::print;
+use crate::stdout::print;
 use clap::Args;
 use hexadob_design::care_file::CareProblem;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};

@@ -7,10 +7,10 @@
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::report::sig4;
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::terminal::sig4;
 use hexadob_sim::monte_carlo::{MonteCarlo, RunRow};
 use hexadob_sim::stats::{Interval, QuantileEstimate};
 use hexadob_study::montecarlo::{

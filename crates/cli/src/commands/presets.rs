@@ -1,7 +1,7 @@
 //! `hexadob presets [list]` and `hexadob presets show NAME`.
 
 use crate::presets::{self, PRESETS};
-use crate::report::print;
+use crate::stdout::print;
 use clap::{Args, Subcommand};
 
 /// Arguments of `hexadob presets`.

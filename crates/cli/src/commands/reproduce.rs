@@ -25,23 +25,22 @@ use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
-use crate::reproduce_report::content::{self, RenderedFigure, ReportInput, RunRecord};
-use crate::reproduce_report::paper_figures::PaperFigure;
 use crate::scenario_source::sim_error;
-use crate::trace_buffer::TraceBuffer;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
 use hexadob_plot::{render_png, render_svg};
-use hexadob_report::{html, markdown};
+use hexadob_report::reproduce::{
+    self as content, terminal_summary, PaperFigure, RenderedFigure, ReportInput, RunRecord,
+};
+use hexadob_report::{html, markdown, TraceBuffer};
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::{Entry, Scenario, SimError, Simulation};
+use hexadob_sim::{Scenario, SimError, Simulation};
 use hexadob_study::campaign;
 use hexadob_study::campaign::Half;
-use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts, Verdict};
-use hexadob_study::vs_w::VsWAccumulator;
+use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts};
+use hexadob_study::vs_w::{has_external_disturbance, w_scale, VsWAccumulator};
 use indicatif::ProgressBar;
-use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -216,21 +215,6 @@ fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
         .collect())
 }
 
-/// The factor that puts w in the units of u (see [`VsW`]): 1 at the input,
-/// 1/(J·V) of the true vehicle for a torque.
-fn w_scale(scenario: &Scenario, v_true: &Vector3<f64>) -> [f64; 3] {
-    match scenario.disturbance.entry {
-        Entry::Input => [1.0; 3],
-        Entry::Torque => {
-            let j = scenario
-                .vehicle
-                .scaled(&scenario.uncertainty.vehicle)
-                .inertia_diag_kg_m2();
-            std::array::from_fn(|i| 1.0 / (j[i] * v_true[i]))
-        }
-    }
-}
-
 /// Runs one job and writes its folder into `dir`: the time series streamed
 /// to `timeseries.csv` as the run goes, Δ̂ against w accumulated alongside.
 fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<Done> {
@@ -247,13 +231,8 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
     let run_dir = dir.join(&job.name);
     std::fs::create_dir(&run_dir)
         .with_context(|| format!("cannot create {}", run_dir.display()))?;
-    let d = &job.scenario.disturbance;
-    let has_w = !(d.sine.is_empty()
-        && d.constant.is_empty()
-        && d.step.is_empty()
-        && d.gust.is_empty()
-        && d.series.is_empty());
-    let mut vs_w = has_w.then(|| VsWAccumulator::new(w_scale(&job.scenario, &v_true)));
+    let mut vs_w = has_external_disturbance(&job.scenario)
+        .then(|| VsWAccumulator::new(w_scale(&job.scenario, &v_true)));
     let csv_path = run_dir.join("timeseries.csv");
     let mut recorder = RunRecorder::create(&csv_path, rotors_modelled)?.with_observer(|s| {
         if let Some(acc) = vs_w.as_mut() {
@@ -376,48 +355,10 @@ fn paper_figures(
     Ok(rendered.into_iter().flatten().collect())
 }
 
-/// The verdicts for the terminal.
-fn terminal_summary(
-    records: &[RunRecord],
-    claims_by_half: &[(Half, Vec<Claim>)],
-    figures: usize,
-) -> String {
-    let mut out = String::new();
-    let diverged: Vec<String> = records
-        .iter()
-        .filter_map(|r| match &r.facts.outcome {
-            Outcome::Diverged { t_s, reason } => Some(format!(
-                "  {} diverged at t = {} s: {reason}\n",
-                r.facts.name,
-                num(*t_s)
-            )),
-            Outcome::Completed { .. } => None,
-        })
-        .collect();
-    out.push_str(&format!(
-        "reproduce: {} runs, {figures} paper figures\n",
-        records.len()
-    ));
-    for d in diverged {
-        out.push_str(&d);
-    }
-    for (half, list) in claims_by_half {
-        let holds = list.iter().filter(|c| c.verdict == Verdict::Holds).count();
-        out.push_str(&format!(
-            "claims, {} design: {holds} of {} hold\n",
-            half.id(),
-            list.len()
-        ));
-        for c in list {
-            out.push_str(&format!("  {:<14} {}\n", c.verdict.words(), c.id));
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexadob_sim::Entry;
     use hexadob_study::TORQUE_RUN;
 
     #[test]
@@ -439,18 +380,5 @@ mod tests {
         assert!(jobs.iter().all(|j| j.scenario.simulation.duration_s == 2.0));
         assert_eq!(jobs[6].scenario.disturbance.entry, Entry::Torque);
         assert_eq!(jobs[4].scenario.disturbance.entry, Entry::Input);
-    }
-
-    #[test]
-    fn torque_scale_is_one_over_j_v() {
-        let mut s = Scenario::default();
-        let v = Vector3::new(2.0, 4.0, 8.0);
-        assert_eq!(w_scale(&s, &v), [1.0; 3]);
-        s.disturbance.entry = Entry::Torque;
-        let j = s.vehicle.inertia_kg_m2;
-        let k = w_scale(&s, &v);
-        for i in 0..3 {
-            assert!((k[i] * j[i] * v[i] - 1.0).abs() < 1e-12);
-        }
     }
 }

@@ -5,10 +5,10 @@
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
-use crate::report::{sig4, summary_table};
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::terminal::{sig4, summary_table};
 use hexadob_sim::SimError;
 use std::path::PathBuf;
 
@@ -110,7 +110,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             "note: the figures show, of each of the {} recorded samples' traces, the first, \
              lowest, highest and last sample of at least {} equal buckets\n",
             summary.recorded,
-            crate::trace_buffer::MIN_BUCKETS
+            hexadob_report::trace_buffer::MIN_BUCKETS
         ));
     }
     print_summary(

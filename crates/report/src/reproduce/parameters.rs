@@ -3,7 +3,7 @@
 //! δ_G (Theorem 9). Every number comes from a run's scenario or design.
 
 use super::content::{axes3, complex, half_title, runs_of, s, ReportInput, RunRecord};
-use hexadob_report::Document;
+use crate::Document;
 use hexadob_sim::scenario::{ActuatorModel, ControllerKind, ReferenceKind};
 use hexadob_sim::{Entry, Scenario};
 use hexadob_study::campaign::{Half, TORQUE_RUN};

@@ -1,18 +1,20 @@
 //! The report of `hexadob reproduce`: the paper's section 5 as this
 //! implementation produces it, beside what the paper claims (the claims,
 //! their criteria and verdicts are `hexadob_study::claims`; the document
-//! model and its Markdown and HTML writers are `hexadob-report`).
+//! model and its Markdown and HTML writers are this crate's).
 //!
 //! | module | holds |
 //! |---|---|
-//! | [`content`] | the report's text, tables and figures, built from the runs |
+//! | [`content`] | the report's text, tables and figures, built from the runs; `claims.json` |
 //! | `parameters` | its parameter section: Tables 1–2 as run, K, poles, δ_G |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
-//!
-//! (This directory is loaded with a `#[path]` attribute from `main.rs`
-//! because `src/report.rs`, the terminal tables of `simulate`, holds the
-//! module name `report`.)
+//! | [`summary`] | the verdicts in a few lines for the terminal |
 
 pub mod content;
 pub mod paper_figures;
 mod parameters;
+pub mod summary;
+
+pub use content::{build, claims_json, RenderedFigure, ReportInput, RunRecord};
+pub use paper_figures::PaperFigure;
+pub use summary::terminal_summary;

@@ -1,21 +1,7 @@
-//! Plain-text reports of run metrics for the terminal.
+//! Plain-text summaries of run metrics for a terminal (the caller prints them).
 
-use anyhow::Context as _;
 use hexadob_sim::Metrics;
 use std::fmt::Write as _;
-use std::io::Write as _;
-
-/// Writes `text` to stdout. A closed pipe (`hexadob presets | head -1`) is
-/// not an error; other write errors are.
-pub fn print(text: &str) -> anyhow::Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(e).context("cannot write to stdout")
-        }
-        _ => Ok(()),
-    }
-}
 
 /// `x` with about four significant digits: fixed notation for
 /// 1e-3 ≤ |x| < 1e5 (and 0), scientific otherwise.

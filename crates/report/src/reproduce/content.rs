@@ -5,8 +5,8 @@
 
 use super::paper_figures::PaperFigure;
 use super::parameters::parameters;
+use crate::Document;
 use hexadob_design::robustness::DeltaG;
-use hexadob_report::Document;
 use hexadob_sim::scenario::ActuatorModel;
 use hexadob_sim::{ControllerDesign, Entry, Metrics};
 use hexadob_study::campaign::{preset_name, Half, Mission, TORQUE_RUN};
@@ -111,7 +111,7 @@ pub fn build(input: &ReportInput<'_>) -> Document {
         claims_section(&mut doc, input, half);
     }
     doc.heading(2, "Criteria of the claims", "criteria");
-    doc.para("Each verdict is computed from the metrics by these rules (constants in `crates/cli/src/report/claims.rs`); the ultimate bound is max |η − r| over the window t ≥ `settle_time_s`, rms errors are over the whole run.");
+    doc.para("Each verdict is computed from the metrics by these rules (constants in `crates/study/src/claims/mod.rs`); the ultimate bound is max |η − r| over the window t ≥ `settle_time_s`, rms errors are over the whole run.");
     doc.list(criteria_text());
     files_section(&mut doc, input);
     doc
