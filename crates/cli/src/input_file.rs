@@ -9,7 +9,7 @@
 //!
 //! | input | limit |
 //! |---|---|
-//! | scenario file (`simulate`, `bench`, `design --config`) | [`SCENARIO_TOML_MAX_BYTES`] |
+//! | scenario file (`design`, `simulate`, `bench`, `montecarlo`) | [`SCENARIO_TOML_MAX_BYTES`] |
 //! | `lqr --system` JSON | [`SYSTEM_JSON_MAX_BYTES`] |
 //! | one `[[disturbance.series]]` CSV | [`SERIES_CSV_MAX_BYTES`] |
 //! | all series CSVs of a scenario, each entry counted | [`SERIES_CSV_TOTAL_MAX_BYTES`] |

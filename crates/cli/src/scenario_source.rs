@@ -20,8 +20,8 @@ use hexadob_sim::{Scenario, SimError, Simulation, TimeSeries};
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
-/// The scenario argument shared by `simulate`, `bench` and `montecarlo`: exactly one of a
-/// preset name or a scenario file.
+/// The scenario argument of every command that takes one (`design`, `simulate`, `bench`,
+/// `montecarlo`): exactly one of a preset name or a scenario file.
 #[derive(Debug, Clone, Args)]
 #[group(required = true, multiple = false)]
 pub struct ScenarioArgs {
@@ -179,15 +179,11 @@ fn load_series(
     Ok((files, of_entry))
 }
 
-/// The name of the copy of `source` in a run folder's `series/`: its file
-/// name with anything but ASCII letters, digits, `-`, `_` and `.` replaced by
-/// `_`, made unique among `taken` by a `-2`, `-3`… before the extension.
-fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
-    let raw = source
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let mut clean: String = raw
+/// `raw` as a plain file name: anything but ASCII letters, digits, `-`, `_` and `.` replaced
+/// by `_`, leading dots removed (never hidden, never `..`), at most 100 characters, and
+/// `fallback` if nothing is left.
+pub fn plain_file_name(raw: &str, fallback: &str) -> String {
+    let clean: String = raw
         .chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
@@ -198,10 +194,22 @@ fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
         })
         .collect();
     // Never hidden, never empty, short enough for any file system.
-    clean = clean.trim_start_matches('.').chars().take(100).collect();
+    let clean: String = clean.trim_start_matches('.').chars().take(100).collect();
     if clean.is_empty() {
-        clean = "series.csv".to_owned();
+        fallback.to_owned()
+    } else {
+        clean
     }
+}
+
+/// The name of the copy of `source` in a run folder's `series/`: its
+/// [`plain_file_name`], made unique among `taken` by a `-2`, `-3`… before the extension.
+fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
+    let raw = source
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let clean = plain_file_name(&raw, "series.csv");
     let (stem, ext) = match clean.rfind('.') {
         Some(dot) if dot > 0 => (clean[..dot].to_owned(), clean[dot..].to_owned()),
         _ => (clean.clone(), String::new()),
@@ -330,6 +338,18 @@ mod tests {
             ]
         );
         assert_eq!(copies[1].1, b"t_s,w_phi,w_theta,w_psi\n0,4,5,6\n");
+    }
+
+    #[test]
+    fn plain_file_names_stay_in_their_folder() {
+        assert_eq!(
+            plain_file_name("paper-case3-hover", "x"),
+            "paper-case3-hover"
+        );
+        assert_eq!(plain_file_name("../../etc/passwd", "x"), "_.._etc_passwd");
+        assert_eq!(plain_file_name("my run: 2°", "x"), "my_run__2_");
+        assert_eq!(plain_file_name("..", "scenario"), "scenario");
+        assert_eq!(plain_file_name("", "scenario"), "scenario");
     }
 
     #[test]

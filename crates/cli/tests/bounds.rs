@@ -117,7 +117,7 @@ fn a_vanishing_observer_bandwidth_is_refused_by_design_instead_of_hanging() {
             &format!("observer_bandwidth_rad_s = [{g}, 2.0, 5.0]"),
         );
         std::fs::write(dir.path().join("g.toml"), text).unwrap();
-        let out = run_with_deadline(dir.path(), &["design", "--config", "g.toml"], DEADLINE);
+        let out = run_with_deadline(dir.path(), &["design", "g.toml"], DEADLINE);
         let err = expect(&out, 2, "too stiff for the L1 norm");
         assert!(err.contains("controller.observer_bandwidth_rad_s"), "{err}");
     }
@@ -313,7 +313,7 @@ fn array_fields_with_extra_entries_are_refused_with_their_lengths() {
         std::fs::write(dir.path().join("a.toml"), edited(&base, from, to)).unwrap();
         for args in [
             &["simulate", "a.toml", "--out", "o"][..],
-            &["design", "--config", "a.toml"][..],
+            &["design", "a.toml"][..],
         ] {
             let out = run_with_deadline(dir.path(), args, DEADLINE);
             expect(&out, 2, msg);

@@ -96,7 +96,7 @@ fn wider_observer_bandwidths_give_a_smaller_delta_g() {
     std::fs::write(dir.path().join("narrow.toml"), &text).unwrap();
     std::fs::write(dir.path().join("wide.toml"), &wide).unwrap();
     let dg = |file: &str| {
-        let out = hexadob(dir.path(), &["design", "--config", file, "--json"]);
+        let out = hexadob(dir.path(), &["design", file, "--json"]);
         assert!(
             out.status.success(),
             "{}",
@@ -122,24 +122,15 @@ fn bad_design_input_exits_2_with_the_reason() {
     )
     .unwrap();
     for (args, needle) in [
-        (vec!["design", "--config", "pid.toml"], "pid"),
-        (
-            vec!["design", "--config", "bad.toml"],
-            "controller.r_diag[1]",
-        ),
-        (vec!["design", "--config", "missing.toml"], "missing.toml"),
+        (vec!["design", "pid.toml"], "pid"),
+        (vec!["design", "bad.toml"], "controller.r_diag[1]"),
+        (vec!["design", "missing.toml"], "missing.toml"),
         (
             vec!["design", "--preset", "no-such-preset"],
             "no-such-preset",
         ),
         (
-            vec![
-                "design",
-                "--preset",
-                "paper-case3-hover",
-                "--config",
-                "pid.toml",
-            ],
+            vec!["design", "--preset", "paper-case3-hover", "pid.toml"],
             "cannot be used",
         ),
     ] {

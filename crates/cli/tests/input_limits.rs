@@ -57,10 +57,10 @@ fn endless_or_huge_inputs_are_refused_at_the_cap() {
     let toml_cases: Vec<Vec<&str>> = vec![
         vec!["simulate", "huge.toml", "--out", "o"],
         vec!["bench", "huge.toml"],
-        vec!["design", "--config", "huge.toml"],
+        vec!["design", "huge.toml"],
         vec!["simulate", zero, "--out", "o"],
         vec!["bench", zero],
-        vec!["design", "--config", zero],
+        vec!["design", zero],
     ];
     for args in &toml_cases {
         let out = hexadob_capped(dir, args);

@@ -386,7 +386,6 @@ fn usage_errors_exit_2() {
     let dir = tmp.path();
     std::fs::write(dir.join("ok.toml"), "[simulation]\nduration_s = 0.1\n").unwrap();
     for args in [
-        &["simulate", "ok.toml"][..],
         &["simulate", "--out", "out"][..],
         &[
             "simulate",
@@ -402,6 +401,36 @@ fn usage_errors_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!dir.join("out").exists());
     }
+}
+
+#[test]
+fn without_out_a_run_goes_to_out_slash_its_scenario_name() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let text = shortened_preset(dir, "paper-case1-hover", 0.2);
+    std::fs::write(dir.join("short.toml"), &text).unwrap();
+    let out = hexadob(dir, &["simulate", "short.toml"]);
+    assert_ok(&out);
+    let folder = dir.join("out").join("paper-case1-hover");
+    assert_eq!(metrics(&folder)["scenario"], "paper-case1-hover");
+    assert!(
+        stdout(&out).contains("wrote out/paper-case1-hover"),
+        "{}",
+        stdout(&out)
+    );
+
+    // A scenario without a name is named after its file; a name that is not a
+    // plain file name still gives one folder inside out/.
+    let unnamed = text.replace("name = \"paper-case1-hover\"", "name = \"\"");
+    assert_ne!(unnamed, text);
+    std::fs::write(dir.join("my-run.toml"), &unnamed).unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "my-run.toml"]));
+    assert!(dir.join("out/my-run/metrics.json").is_file());
+    let odd = text.replace("name = \"paper-case1-hover\"", "name = \"../up/there\"");
+    std::fs::write(dir.join("odd.toml"), &odd).unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "odd.toml"]));
+    assert!(dir.join("out/_up_there/metrics.json").is_file());
+    assert!(!dir.join("up").exists());
 }
 
 #[test]

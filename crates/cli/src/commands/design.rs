@@ -1,57 +1,29 @@
-//! `hexadob design [--preset NAME | --config FILE] [--json]`: the LQR design
+//! `hexadob design (--preset NAME | SCENARIO.toml) [--json]`: the LQR design
 //! (eqs. 20–24) of a scenario's controller on its nominal vehicle, and the
 //! robustness figure δ_G of Theorem 9 for its observer bandwidths.
 
 use crate::exit::{bad_input, bad_input_error};
-use crate::input_file::{read_text_capped, SCENARIO_TOML_MAX_BYTES};
-use crate::presets;
+use crate::scenario_source::ScenarioArgs;
 use crate::stdout::print;
 use clap::Args;
 use hexadob_design::error::fmt_num;
 use hexadob_design::robustness::L1Settings;
 use hexadob_design::DesignError;
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::{ControllerDesign, Scenario, SimError};
+use hexadob_sim::{ControllerDesign, SimError};
 use nalgebra::SMatrix;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::path::PathBuf;
-
-/// Arguments of `hexadob design`.
-#[derive(Debug, Args)]
-#[group(required = true, multiple = false, id = "source")]
-pub struct DesignSource {
-    /// Use a built-in scenario (list them with `hexadob presets`).
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
-    /// A scenario file (TOML) whose `[vehicle]` and `[controller]` are designed.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-}
 
 /// Arguments of `hexadob design`.
 #[derive(Debug, Args)]
 pub struct DesignArgs {
-    /// Where the vehicle and weights come from.
+    /// The scenario whose `[vehicle]` and `[controller]` are designed.
     #[command(flatten)]
-    pub source: DesignSource,
+    pub source: ScenarioArgs,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-fn load(source: &DesignSource) -> anyhow::Result<(Scenario, String)> {
-    match (&source.preset, &source.config) {
-        (Some(name), _) => Ok((presets::scenario(name)?, format!("preset {name}"))),
-        (None, Some(path)) => {
-            let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES)
-                .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;
-            let scenario = Scenario::from_toml_str(&text)
-                .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-            Ok((scenario, path.display().to_string()))
-        }
-        (None, None) => Err(bad_input("give --preset NAME or --config FILE")),
-    }
 }
 
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
@@ -62,7 +34,8 @@ fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>>
 
 /// Runs `hexadob design`.
 pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
-    let (scenario, origin) = load(&args.source)?;
+    let loaded = args.source.load()?;
+    let (scenario, origin) = (&loaded.scenario, &loaded.origin);
     let c = &scenario.controller;
     if c.kind == ControllerKind::Pid {
         return Err(bad_input(format!(
@@ -70,7 +43,7 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
              of eqs. 20-23 (kind = \"lqr\" or \"lqr+dob\")"
         )));
     }
-    let design = ControllerDesign::for_scenario(&scenario).map_err(|e| match e {
+    let design = ControllerDesign::for_scenario(scenario).map_err(|e| match e {
         SimError::Design { source } => bad_input_error(source).context(origin.clone()),
         other => anyhow::Error::new(other).context(origin.clone()),
     })?;

@@ -1,16 +1,17 @@
-//! `hexadob simulate (--preset NAME | SCENARIO.toml) --out DIR [--force]`:
+//! `hexadob simulate (--preset NAME | SCENARIO.toml) [--out DIR] [--force]`:
 //! runs one scenario and writes its time series, metrics, scenario and
-//! figures, with a copy of each disturbance series file in `series/`.
+//! figures, with a copy of each disturbance series file in `series/`, to DIR
+//! (default `out/<scenario name>`).
 
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
-use crate::scenario_source::{sim_error, ScenarioArgs};
+use crate::scenario_source::{plain_file_name, sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::terminal::{sig4, summary_table};
 use hexadob_sim::SimError;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `hexadob simulate`.
 #[derive(Debug, Args)]
@@ -18,12 +19,14 @@ pub struct SimulateArgs {
     /// The scenario.
     #[command(flatten)]
     pub source: ScenarioArgs,
-    /// Output folder, checked before the run. A new one appears complete or
-    /// not at all; in an existing one only files an earlier hexadob run wrote
-    /// (listed in its .hexadob-manifest.json, unchanged) are replaced, and
-    /// any other content makes the command refuse (see --force).
+    /// Output folder (default `out/<scenario name>`: the scenario's `name`,
+    /// else the preset's name or the file's stem), checked before the run. A
+    /// new one appears complete or not at all; in an existing one only files
+    /// an earlier hexadob run wrote (listed in its .hexadob-manifest.json,
+    /// unchanged) are replaced, and any other content makes the command
+    /// refuse (see --force).
     #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
     /// Write into DIR even though it holds files hexadob did not write: they
     /// are kept untouched, and only hexadob's own files are replaced or
     /// removed. A file that is not hexadob's is never overwritten: if the run
@@ -40,13 +43,18 @@ pub struct SimulateArgs {
 /// figures. A failed run leaves nothing behind.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let loaded = args.source.load()?;
-    let out = OutputDir::prepare(&args.out, "simulate", args.force)?;
+    let out_path = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&loaded.display_name));
+    let out_path = out_path.as_path();
+    let out = OutputDir::prepare(out_path, "simulate", args.force)?;
     let mut sim = loaded.simulation()?;
     let rotors_modelled = sim.rotors_modelled();
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
     let dir = out.staging();
     let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), rotors_modelled)
-        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+        .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
     let result = sim.run_with(&mut recorder, |f| progress::set_fraction(&bar, f));
     bar.finish_and_clear();
     let summary = match result {
@@ -54,7 +62,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         Err(SimError::Recording { source, .. }) => {
             return Err(anyhow::anyhow!(
                 "cannot write the results to {}: cannot write timeseries.csv: {}",
-                args.out.display(),
+                out_path.display(),
                 source.inner()
             ))
         }
@@ -84,9 +92,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         }
         anyhow::Ok((written, figures.is_reduced()))
     })()
-    .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+    .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
     out.commit()
-        .with_context(|| format!("cannot write the results to {}", args.out.display()))?;
+        .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
 
     let mut names: Vec<String> = written
         .iter()
@@ -114,16 +122,22 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         ));
     }
     print_summary(
-        &args.out,
+        out_path,
         &format!(
             "{} ({}): {} s simulated\n{}{notes}wrote {}: {} ({} rows in timeseries.csv)\n",
             loaded.display_name,
             loaded.origin,
             sig4(simulated_s),
             summary_table(metrics),
-            args.out.display(),
+            out_path.display(),
             names.join(", "),
             summary.recorded,
         ),
     )
+}
+
+/// The default output folder of a run: `out/<name>`, the name made a plain
+/// file name (so that it stays a folder inside `out/`).
+fn default_out(name: &str) -> PathBuf {
+    Path::new("out").join(plain_file_name(name, "scenario"))
 }
