@@ -88,10 +88,11 @@ fn expect(out: &Output, code: i32, needle: &str) -> String {
 fn a_huge_pid_bandwidth_is_refused_by_simulate_and_bench_instead_of_hanging() {
     let dir = tempfile::tempdir().unwrap();
     let base = preset_text(dir.path(), "paper-case3-hover");
+    let text = edited(&base, "kind = \"lqr+dob\"", "kind = \"pid\"");
     let text = edited(
-        &base,
-        "kind = \"lqr+dob\"",
-        "kind = \"pid\"\npid_bandwidth_rad_s = [1e101, 4.0, 2.0]",
+        &text,
+        "pid_bandwidth_rad_s = [4.0, 4.0, 2.0]",
+        "pid_bandwidth_rad_s = [1e101, 4.0, 2.0]",
     );
     std::fs::write(dir.path().join("pid.toml"), text).unwrap();
     for args in [
@@ -279,6 +280,7 @@ fn gust_tables_beyond_the_memory_budget_are_refused_before_the_run() {
     // Two gusts of 6.25·10⁶ samples per axis over 1 s: 300 MB of tables.
     let gust = "[[disturbance.gust]]\nstd_dev = [1.0, 1.0, 1.0]\ncorrelation_time_s = [1.0, 1.0, 1.0]\nsample_period_s = 1.6e-7\n";
     let text = edited(&base, "duration_s = 30.0", "duration_s = 1.0");
+    let text = edited(&text, "gust = []\n", "");
     let text = format!("{text}\n{gust}seed = 1\n\n{gust}seed = 2\n");
     std::fs::write(dir.path().join("gusty.toml"), text).unwrap();
     let out = run_with_deadline(
@@ -326,7 +328,11 @@ fn a_run_whose_samples_the_controller_rejects_fails_with_the_reason() {
     let dir = tempfile::tempdir().unwrap();
     let base = preset_text(dir.path(), "paper-case3-hover");
     // Every measured roll rate beyond the controller's 100 rad/s envelope.
-    let text = format!("{base}\n[sensors]\ngyro_bias_rad_s = [150.0, 0.0, 0.0]\n");
+    let text = edited(
+        &base,
+        "gyro_bias_rad_s = [0.0, 0.0, 0.0]",
+        "gyro_bias_rad_s = [150.0, 0.0, 0.0]",
+    );
     std::fs::write(dir.path().join("biased.toml"), text).unwrap();
     let out = run_with_deadline(
         dir.path(),

@@ -46,17 +46,30 @@ fn list_names_every_preset_with_its_description() {
 }
 
 #[test]
-fn show_prints_the_file_and_it_parses_back_as_the_preset() {
+fn show_prints_every_section_with_defaults_and_it_parses_back_as_the_preset() {
     let dir = tempfile::tempdir().unwrap();
-    for name in preset_names() {
+    for p in hexadob_study::PRESETS {
+        let name = p.name;
         let out = hexadob(dir.path(), &["presets", "show", name]);
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
         let shown = stdout(&out);
+        assert_eq!(shown, p.complete_text().unwrap(), "{name}");
         let file = preset_file(name);
-        assert_eq!(shown, file, "{name}: not the original text");
         let leading_comments: Vec<&str> = file.lines().take_while(|l| l.starts_with('#')).collect();
         assert!(!leading_comments.is_empty(), "{name} has no comment lines");
         assert!(shown.lines().zip(&leading_comments).all(|(a, b)| a == *b));
+        // Sections the preset file leaves to their defaults are written out.
+        for section in [
+            "[sensors]",
+            "[failure]",
+            "[simulation]",
+            "[uncertainty.vehicle]",
+        ] {
+            assert!(
+                shown.contains(&format!("\n{section}\n")),
+                "{name}: {section}"
+            );
+        }
         let parsed = Scenario::from_toml_str(&shown).unwrap();
         assert_eq!(parsed, Scenario::from_toml_str(&file).unwrap());
         assert_eq!(parsed.name, name);

@@ -3,6 +3,7 @@
 //! | module | owns |
 //! |---|---|
 //! | [`presets`] | the built-in scenario files |
+//! | [`scenario_text`] | a scenario as a complete, commented TOML file (`presets show`) |
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
@@ -17,6 +18,7 @@ pub mod campaign;
 pub mod claims;
 pub mod montecarlo;
 pub mod presets;
+pub mod scenario_text;
 pub mod tuning;
 pub mod vs_w;
 

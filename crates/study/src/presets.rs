@@ -10,6 +10,7 @@
 //! `"NAME",` to the list in [`PRESETS`]. A unit test fails if a file in
 //! `presets/` is not listed.
 
+use crate::scenario_text;
 use hexadob_sim::{Scenario, SimError};
 
 /// A built-in scenario file.
@@ -76,6 +77,32 @@ impl Preset {
             source,
         })
     }
+
+    /// The comment lines that open the preset's file (where it comes from, how its numbers
+    /// were chosen).
+    pub fn header(&self) -> &'static str {
+        let end = self
+            .text
+            .lines()
+            .take_while(|l| l.starts_with('#') || l.trim().is_empty())
+            .map(|l| l.len() + 1)
+            .sum::<usize>()
+            .min(self.text.len());
+        &self.text[..end]
+    }
+
+    /// The preset as a complete, commented scenario file: its header, then every section and
+    /// key with defaults written out ([`crate::scenario_text`]). It parses back to
+    /// [`Preset::scenario`].
+    pub fn complete_text(&self) -> Result<String, PresetError> {
+        let scenario = self.scenario()?;
+        scenario_text::commented_toml(&scenario, self.header()).map_err(|e| match e {
+            scenario_text::ScenarioTextError::Serialize(source) => PresetError::Invalid {
+                name: self.name,
+                source,
+            },
+        })
+    }
 }
 
 /// The preset called `name`.
@@ -125,6 +152,24 @@ mod tests {
             listed, on_disk,
             "add each presets/*.toml to PRESETS in src/presets.rs"
         );
+    }
+
+    #[test]
+    fn the_complete_text_keeps_the_header_and_parses_back() {
+        for p in PRESETS {
+            let text = p.complete_text().unwrap();
+            assert!(p.header().starts_with('#'), "{}", p.name);
+            assert!(p
+                .header()
+                .lines()
+                .all(|l| l.starts_with('#') || l.is_empty()));
+            assert!(text.starts_with(p.header()), "{}", p.name);
+            assert!(!p.text[p.header().len()..].starts_with('#'), "{}", p.name);
+            assert_eq!(
+                Scenario::from_toml_str(&text).unwrap(),
+                p.scenario().unwrap()
+            );
+        }
     }
 
     #[test]

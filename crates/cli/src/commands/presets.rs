@@ -17,7 +17,8 @@ pub struct PresetsArgs {
 pub enum PresetsAction {
     /// List the built-in scenarios with their descriptions (the default).
     List,
-    /// Print one built-in scenario as an editable TOML file, comments included.
+    /// Print one built-in scenario as a complete, editable TOML file: every
+    /// section and key with defaults written out, comments included.
     Show {
         /// Preset name, as listed by `hexadob presets`.
         name: String,
@@ -28,7 +29,11 @@ pub enum PresetsAction {
 pub fn run(args: &PresetsArgs) -> anyhow::Result<()> {
     match &args.action {
         None | Some(PresetsAction::List) => print(&listing()),
-        Some(PresetsAction::Show { name }) => print(presets::find(name)?.text),
+        Some(PresetsAction::Show { name }) => print(
+            &presets::find(name)?
+                .complete_text()
+                .map_err(crate::exit::bad_input_error)?,
+        ),
     }
 }
 
