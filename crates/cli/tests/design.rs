@@ -140,3 +140,36 @@ fn bad_design_input_exits_2_with_the_reason() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn an_observer_too_fast_for_the_controller_rate_is_refused_with_the_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = hexadob(dir.path(), &["presets", "show", "paper-case3-hover"]);
+    let text = String::from_utf8(preset.stdout).unwrap();
+    // RK4 at 1 kHz: stable for g·h < 2.78 up to the flight code's longest step,
+    // 4 ms, i.e. g < 695 rad/s.
+    let fast = text.replace(
+        "observer_bandwidth_rad_s = [1.0, 2.0, 5.0]",
+        "observer_bandwidth_rad_s = [1.0, 700.0, 5.0]",
+    );
+    assert_ne!(fast, text);
+    std::fs::write(dir.path().join("fast.toml"), &fast).unwrap();
+    for args in [
+        &["design", "fast.toml"][..],
+        &["simulate", "fast.toml", "--out", "o"][..],
+        &["bench", "fast.toml", "--repeat", "1"][..],
+    ] {
+        let out = hexadob(dir.path(), args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        for needle in [
+            "controller.observer_bandwidth_rad_s[1] = 700 rad/s is too high for the controller rate",
+            "rk4",
+            "g·h < 2.78",
+            "g must be below 695 rad/s",
+        ] {
+            assert!(err.contains(needle), "{args:?}: {needle:?} not in {err}");
+        }
+    }
+    assert!(!dir.path().join("o").exists());
+}

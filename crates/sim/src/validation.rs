@@ -4,7 +4,11 @@
 //! ([`crate::disturbance::MAX_TABLE_BYTES`]).
 
 use crate::error::{require_each, require_finite, require_positive, SimError};
-use crate::scenario::{ActuatorModel, ControllerKind, ReferenceKind, Scenario, MAX_CONTROL_STEPS};
+use crate::scenario::{
+    ActuatorModel, ControllerKind, DiscretizationName, ReferenceKind, Scenario, MAX_CONTROL_STEPS,
+};
+use hexadob_control::bounds::stability_limit;
+use hexadob_control::InputEnvelope;
 use hexadob_design::error::Num;
 
 impl Scenario {
@@ -117,6 +121,9 @@ impl Scenario {
             require_positive,
         )?;
         require_positive("controller.rate_hz", c.rate_hz)?;
+        if c.kind != ControllerKind::Pid {
+            self.validate_observer_rate()?;
+        }
         require_each(
             "controller.pid_bandwidth_rad_s",
             &c.pid_bandwidth_rad_s,
@@ -148,6 +155,44 @@ impl Scenario {
                     Num(c.pitch_guard_deg)
                 ),
             ));
+        }
+        Ok(())
+    }
+
+    /// The observer's discretisation must be stable at every step the flight code accepts:
+    /// g·h below the method's real-axis limit ([`stability_limit`]: Euler 2, RK4 2.78, AB2 1)
+    /// up to the envelope's longest step h = `dt_max_ratio`/`rate_hz`, the check the flight
+    /// code makes when it is built. The LQR-only controller builds its observer too (it
+    /// runs open loop, for Δ̂), so both kinds are checked.
+    fn validate_observer_rate(&self) -> Result<(), SimError> {
+        let c = &self.controller;
+        let envelope = InputEnvelope::at_rate_hz(c.rate_hz);
+        let h_max_s = envelope.dt_max_s();
+        let limit = stability_limit(c.discretization.into());
+        let method = match c.discretization {
+            DiscretizationName::Euler => "euler",
+            DiscretizationName::Rk4 => "rk4",
+            DiscretizationName::Ab2 => "ab2",
+        };
+        for (i, g) in c.observer_bandwidth_rad_s.iter().enumerate() {
+            // g and rate_hz are positive and finite (checked above).
+            if g * h_max_s >= limit {
+                return Err(SimError::invalid(
+                    format!("controller.observer_bandwidth_rad_s[{i}]"),
+                    format!(
+                        "= {} rad/s is too high for the controller rate: the {method} \
+                         discretisation of the observer is stable for g·h < {} and the flight \
+                         code accepts steps up to h = {}/rate_hz = {} s, so at rate_hz = {} Hz \
+                         g must be below {} rad/s (raise controller.rate_hz or lower g)",
+                        Num(*g),
+                        Num(limit),
+                        Num(envelope.dt_max_ratio),
+                        Num(h_max_s),
+                        Num(c.rate_hz),
+                        Num(limit / h_max_s)
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -236,5 +281,53 @@ impl Scenario {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(kind: ControllerKind, method: DiscretizationName, g: [f64; 3]) -> Scenario {
+        let mut s = Scenario::default();
+        s.controller.kind = kind;
+        s.controller.discretization = method;
+        // At 1024 Hz the longest accepted step is 4/1024 = 2⁻⁸ s: g·h is exact.
+        s.controller.rate_hz = 1024.0;
+        s.controller.observer_bandwidth_rad_s = g;
+        s
+    }
+
+    #[test]
+    fn observer_bandwidths_beyond_the_discretisations_limit_are_refused_with_the_limit() {
+        use DiscretizationName::*;
+        for (method, limit, g_max_text) in [
+            (Euler, 2.0, "512"),
+            (Rk4, 2.78, "711.68"),
+            (Ab2, 1.0, "256"),
+        ] {
+            let g_max = limit * 256.0;
+            for kind in [ControllerKind::Lqr, ControllerKind::LqrDob] {
+                let below = scenario(kind, method, [1.0, 2.0, g_max - 0.5]);
+                assert!(below.validate().is_ok(), "{method:?} {kind:?}");
+                for axis in [0, 2] {
+                    let mut g = [1.0, 2.0, 5.0];
+                    g[axis] = g_max;
+                    let err = scenario(kind, method, g)
+                        .validate()
+                        .unwrap_err()
+                        .to_string();
+                    let field = format!("controller.observer_bandwidth_rad_s[{axis}]");
+                    assert!(err.contains(&field), "{err}");
+                    assert!(err.contains("too high for the controller rate"), "{err}");
+                    assert!(err.contains(&format!("g·h < {}", Num(limit))), "{err}");
+                    assert!(err.contains(&format!("below {g_max_text} rad/s")), "{err}");
+                    assert!(err.contains("rate_hz = 1024 Hz"), "{err}");
+                }
+            }
+            // The PID baseline has no observer.
+            let pid = scenario(ControllerKind::Pid, method, [g_max; 3]);
+            assert!(pid.validate().is_ok(), "{method:?}");
+        }
     }
 }
