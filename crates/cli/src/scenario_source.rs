@@ -268,6 +268,25 @@ impl LoadedScenario {
     }
 }
 
+impl LoadedScenario {
+    /// A simulator error of this scenario's run ([`sim_error`]); the divergence of a
+    /// campaign run that is expected to diverge (the torque-entry run of `reproduce`,
+    /// [`hexadob_study::campaign::expected_divergence`]) says so.
+    pub fn run_error(&self, e: SimError) -> anyhow::Error {
+        let expected = match e {
+            SimError::Diverged { .. } => {
+                hexadob_study::campaign::expected_divergence(&self.scenario.name)
+            }
+            _ => None,
+        };
+        let err = sim_error(e, &self.origin);
+        match expected {
+            Some(why) => err.context(format!("the run diverged, as expected ({why})")),
+            None => err,
+        }
+    }
+}
+
 /// A simulator error as a CLI error prefixed with `origin`: a divergence, a
 /// run whose samples the controller rejected, or a failure to record the
 /// samples is a failed run (exit 1), anything else is a problem with the

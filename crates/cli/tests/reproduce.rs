@@ -72,6 +72,14 @@ fn read_run(dir: &Path) -> Run {
                 .unwrap();
         assert_eq!(outcome["diverged"], serde_json::Value::Bool(true));
         assert!(outcome["t_s"].as_f64().is_some());
+        // Only a run the campaign expects to diverge says so, with the reason.
+        let name = dir.file_name().unwrap().to_string_lossy();
+        let expected = hexadob_study::campaign::expected_divergence(&name);
+        assert_eq!(
+            outcome["expected"],
+            serde_json::Value::Bool(expected.is_some())
+        );
+        assert_eq!(outcome["expected_because"].as_str(), expected);
         assert!(!dir.join("metrics.json").exists());
         return Run {
             scenario,
@@ -397,7 +405,12 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
         let rows = metric_rows(&lines);
         let (Some(m), Some(json)) = (&run.metrics, &run.metrics_json) else {
             assert!(rows.is_empty(), "{name} diverged but has metrics");
-            assert!(lines.iter().any(|l| l.contains("diverged")), "{name}");
+            let label = if hexadob_study::campaign::expected_divergence(name).is_some() {
+                "**The run diverged, as expected,**"
+            } else {
+                "**The run diverged**"
+            };
+            assert!(lines.iter().any(|l| l.contains(label)), "{name}");
             continue;
         };
         for key in AXIS_KEYS {
@@ -529,9 +542,16 @@ fn reproduce_writes_a_consistent_report() {
     assert_code(&run, 0);
     let stdout = text(&run.stdout);
     assert!(stdout.contains("total wall time"), "{stdout}");
+    let torque = stdout
+        .lines()
+        .find(|l| l.starts_with("  paper-case3-hover-torque-entry diverged at t = "))
+        .unwrap_or_else(|| panic!("{stdout}"));
     assert!(
-        stdout.contains("paper-case3-hover-torque-entry diverged"),
-        "{stdout}"
+        torque.contains(&format!(
+            " s, as expected ({}): ",
+            hexadob_study::campaign::TORQUE_DIVERGENCE
+        )),
+        "{torque}"
     );
     let names: Vec<String> = runs(Half::Paper)
         .into_iter()

@@ -434,6 +434,43 @@ fn without_out_a_run_goes_to_out_slash_its_scenario_name() {
 }
 
 #[test]
+fn the_torque_entry_run_diverges_as_expected_and_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let text = shortened_preset(dir, "paper-case3-hover", 0.5);
+    let torque = text
+        .replace(
+            "name = \"paper-case3-hover\"",
+            &format!("name = \"{}\"", hexadob_study::TORQUE_RUN),
+        )
+        .replace("entry = \"input\"", "entry = \"torque\"");
+    std::fs::write(dir.join("torque.toml"), &torque).unwrap();
+    std::fs::write(
+        dir.join("other.toml"),
+        torque.replace("-torque-entry", "-mine"),
+    )
+    .unwrap();
+    for args in [
+        &["simulate", "torque.toml", "--out", "o"][..],
+        &["bench", "torque.toml", "--repeat", "1"][..],
+    ] {
+        let out = hexadob(dir, args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains("the run diverged, as expected (eq. 13 read literally"),
+            "{err}"
+        );
+        assert!(err.contains("diverged at t = "), "{err}");
+    }
+    // The same divergence of any other scenario is not labelled expected.
+    let out = hexadob(dir, &["simulate", "other.toml", "--out", "o"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!stderr(&out).contains("as expected"), "{}", stderr(&out));
+    assert!(!dir.join("o").exists());
+}
+
+#[test]
 fn a_diverging_run_exits_1_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();

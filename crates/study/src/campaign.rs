@@ -85,6 +85,11 @@ pub fn preset_name(half: Half, case: u8, mission: Mission) -> String {
 /// The name of the torque-entry run (paper-case3-hover with `entry = "torque"`).
 pub const TORQUE_RUN: &str = "paper-case3-hover-torque-entry";
 
+/// Why the torque-entry run is expected to diverge (see [`RunId::expected_divergence`]).
+pub const TORQUE_DIVERGENCE: &str =
+    "eq. 13 read literally makes w of eq. 48 a body torque in N·m, \
+     far more than the rotors or the literal design can hold";
+
 /// The name of a run of the campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum RunId {
@@ -103,6 +108,15 @@ pub enum RunId {
 }
 
 impl RunId {
+    /// Why the run is expected to diverge, for a run that is (the torque-entry run): its
+    /// divergence is a result, printed as expected wherever it is printed.
+    pub fn expected_divergence(self) -> Option<&'static str> {
+        match self {
+            RunId::TorqueEntry => Some(TORQUE_DIVERGENCE),
+            RunId::Preset { .. } => None,
+        }
+    }
+
     /// The design the run belongs to.
     pub fn half(self) -> Half {
         match self {
@@ -189,6 +203,15 @@ impl CampaignRun {
     }
 }
 
+/// [`RunId::expected_divergence`] of the campaign run called `name` (None for any other name).
+pub fn expected_divergence(name: &str) -> Option<&'static str> {
+    [Half::Paper, Half::Tuned]
+        .into_iter()
+        .flat_map(RunId::of)
+        .find(|id| id.to_string() == name)
+        .and_then(RunId::expected_divergence)
+}
+
 /// Every run of `halves`, in report order (see [`RunId::of`]), each for
 /// `duration_s` instead of its own duration when given.
 pub fn campaign(halves: &[Half], duration_s: Option<f64>) -> Result<Vec<CampaignRun>, PresetError> {
@@ -208,6 +231,22 @@ pub fn campaign(halves: &[Half], duration_s: Option<f64>) -> Result<Vec<Campaign
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn only_the_torque_entry_run_is_expected_to_diverge() {
+        assert_eq!(expected_divergence(TORQUE_RUN), Some(TORQUE_DIVERGENCE));
+        for run in campaign(&[Half::Paper, Half::Tuned], None).unwrap() {
+            let expected = run.id.expected_divergence();
+            assert_eq!(
+                expected.is_some(),
+                run.id == RunId::TorqueEntry,
+                "{}",
+                run.name()
+            );
+            assert_eq!(expected_divergence(&run.name()), expected);
+        }
+        assert_eq!(expected_divergence("my-scenario"), None);
+    }
 
     #[test]
     fn the_campaign_is_the_eleven_runs_of_section_5_in_report_order() {

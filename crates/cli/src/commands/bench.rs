@@ -1,7 +1,7 @@
 //! `hexadob bench (--preset NAME | SCENARIO.toml) [--json] [--repeat N]`:
 //! times the scenario's closed loop (nothing recorded, nothing written).
 
-use crate::scenario_source::{sim_error, ScenarioArgs};
+use crate::scenario_source::ScenarioArgs;
 use crate::stdout::print;
 use clap::Args;
 use hexadob_report::terminal::sig4;
@@ -46,7 +46,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let mut sim = loaded.simulation()?;
         let out = sim
             .run_with(&mut NoRecording, |_| {})
-            .map_err(|e| sim_error(e, &loaded.origin))?;
+            .map_err(|e| loaded.run_error(e))?;
         let m = out.metrics;
         if best.is_none_or(|(_, wall)| m.wall_time_s < wall) {
             best = Some((m.steps, m.wall_time_s));

@@ -270,11 +270,14 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
                 .context("cannot encode the scenario")?;
             std::fs::write(run_dir.join("scenario.toml"), toml)
                 .with_context(|| format!("cannot write {}/scenario.toml", job.name))?;
+            let expected = campaign::expected_divergence(&job.name);
             let mut text = serde_json::to_string_pretty(&serde_json::json!({
                 "run": job.name,
                 "diverged": true,
                 "t_s": t_s,
                 "reason": reason,
+                "expected": expected.is_some(),
+                "expected_because": expected,
             }))?;
             text.push('\n');
             std::fs::write(run_dir.join("outcome.json"), text)

@@ -6,7 +6,7 @@
 use crate::out_dir::{print_summary, OutputDir};
 use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
-use crate::scenario_source::{plain_file_name, sim_error, ScenarioArgs};
+use crate::scenario_source::{plain_file_name, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::terminal::{sig4, summary_table};
@@ -66,7 +66,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 source.inner()
             ))
         }
-        Err(e) => return Err(sim_error(e, &loaded.origin)),
+        Err(e) => return Err(loaded.run_error(e)),
     };
 
     let (scenario, copies) = loaded.for_run_folder();

@@ -9,7 +9,7 @@ use crate::Document;
 use hexadob_design::robustness::DeltaG;
 use hexadob_sim::scenario::ActuatorModel;
 use hexadob_sim::{ControllerDesign, Entry, Metrics};
-use hexadob_study::campaign::{preset_name, Half, Mission, TORQUE_RUN};
+use hexadob_study::campaign::{expected_divergence, preset_name, Half, Mission, TORQUE_RUN};
 use hexadob_study::claims::{
     self, criteria_text, num, Claim, Outcome, RunFacts, Verdict, AXIS_WORDS,
 };
@@ -307,8 +307,13 @@ fn metrics_block(doc: &mut Document, run: &RunRecord) {
     );
     match &run.facts.outcome {
         Outcome::Diverged { t_s, reason } => {
+            let expected = if expected_divergence(name).is_some() {
+                ", as expected,"
+            } else {
+                ""
+            };
             doc.para(format!(
-                "**The run diverged** at t = {} s: {reason}. It has no metrics; [{name}/outcome.json]({name}/outcome.json) records this and [{name}/scenario.toml]({name}/scenario.toml) the scenario.",
+                "**The run diverged{expected}** at t = {} s: {reason}. It has no metrics; [{name}/outcome.json]({name}/outcome.json) records this and [{name}/scenario.toml]({name}/scenario.toml) the scenario.",
                 num(*t_s)
             ));
         }
@@ -423,7 +428,7 @@ fn torque_section(doc: &mut Document, input: &ReportInput<'_>) {
     ));
     match &run.facts.outcome {
         Outcome::Diverged { t_s, reason } => doc.para(format!(
-            "**Result: the run diverged at t = {} s**: {reason}. This is a result, not a failure of `reproduce`: with the literal Table 2 design (poles near 10⁻³ rad/s) and g = (1, 2, 5) rad/s nothing can hold a 2000 rad/s² disturbance. It is why the paper presets read w in input units.",
+            "**Result: the run diverged at t = {} s, as expected**: {reason}. This is a result, not a failure of `reproduce`: with the literal Table 2 design (poles near 10⁻³ rad/s) and g = (1, 2, 5) rad/s nothing can hold a 2000 rad/s² disturbance. It is why the paper presets read w in input units.",
             num(*t_s)
         )),
         Outcome::Completed { metrics, .. } => doc.para(format!(
@@ -494,7 +499,8 @@ fn files_section(doc: &mut Document, input: &ReportInput<'_>) {
                 }
             ),
             Outcome::Diverged { .. } => format!(
-                "[`{n}/`]({n}/outcome.json): `scenario.toml` and `outcome.json` (the run diverged)."
+                "[`{n}/`]({n}/outcome.json): `scenario.toml` and `outcome.json` (the run diverged{}).",
+                if expected_divergence(n).is_some() { ", as expected" } else { "" }
             ),
         });
     }

@@ -3,7 +3,7 @@
 
 use super::content::RunRecord;
 use hexadob_study::campaign::Half;
-use hexadob_study::claims::{num, Claim, Outcome, Verdict};
+use hexadob_study::claims::{diverged_text, Claim, Outcome, Verdict};
 
 /// The verdicts for the terminal.
 pub fn terminal_summary(
@@ -16,9 +16,8 @@ pub fn terminal_summary(
         .iter()
         .filter_map(|r| match &r.facts.outcome {
             Outcome::Diverged { t_s, reason } => Some(format!(
-                "  {} diverged at t = {} s: {reason}\n",
-                r.facts.name,
-                num(*t_s)
+                "  {}\n",
+                diverged_text(&r.facts.name, *t_s, reason)
             )),
             Outcome::Completed { .. } => None,
         })

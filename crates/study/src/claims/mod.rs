@@ -105,12 +105,21 @@ impl RunFacts {
     fn metrics(&self) -> Result<(&Metrics, Option<&VsW>), String> {
         match &self.outcome {
             Outcome::Completed { metrics, vs_w } => Ok((metrics, vs_w.as_ref())),
-            Outcome::Diverged { t_s, reason } => Err(format!(
-                "{} diverged at t = {} s: {reason}",
-                self.name,
-                num(*t_s)
-            )),
+            Outcome::Diverged { t_s, reason } => Err(diverged_text(&self.name, *t_s, reason)),
         }
+    }
+}
+
+/// "NAME diverged at t = T s: REASON", labelled ", as expected (WHY)" after the time for a
+/// campaign run that is expected to diverge ([`crate::campaign::expected_divergence`]): the
+/// one wording of a divergence in the report, `claims.json` and the terminal.
+pub fn diverged_text(name: &str, t_s: f64, reason: &str) -> String {
+    match crate::campaign::expected_divergence(name) {
+        Some(why) => format!(
+            "{name} diverged at t = {} s, as expected ({why}): {reason}",
+            num(t_s)
+        ),
+        None => format!("{name} diverged at t = {} s: {reason}", num(t_s)),
     }
 }
 
@@ -592,9 +601,14 @@ mod tests {
         let t = claim(&c, "paper.torque-entry.case3.hover");
         assert_eq!(t.verdict, Verdict::DoesNotHold);
         assert!(
-            t.reason.contains("diverged at t = 0.5960 s"),
+            t.reason
+                .contains("diverged at t = 0.5960 s, as expected (eq. 13 read literally"),
             "{}",
             t.reason
+        );
+        assert_eq!(
+            diverged_text("my-run", 0.5, "why"),
+            "my-run diverged at t = 0.5000 s: why"
         );
     }
 
