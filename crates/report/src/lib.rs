@@ -9,11 +9,13 @@
 //! | [`run_figures`] | the figures of one run (attitude, errors, inputs, disturbance, rotors) |
 //! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
 //! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
+//! | [`design_summary`] | what `hexadob design` prints: K, poles, CARE residual, δ_G |
 //!
 //! The writers and builders return text, documents and figures; nothing here
 //! prints or touches files: the caller writes them.
 #![forbid(unsafe_code)]
 
+pub mod design_summary;
 pub mod document;
 pub mod html;
 pub mod markdown;
