@@ -386,7 +386,6 @@ fn usage_errors_exit_2() {
     let dir = tmp.path();
     std::fs::write(dir.join("ok.toml"), "[simulation]\nduration_s = 0.1\n").unwrap();
     for args in [
-        &["simulate", "ok.toml"][..],
         &["simulate", "--out", "out"][..],
         &[
             "simulate",
@@ -402,6 +401,73 @@ fn usage_errors_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!dir.join("out").exists());
     }
+}
+
+#[test]
+fn without_out_a_run_goes_to_out_slash_its_scenario_name() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let text = shortened_preset(dir, "paper-case1-hover", 0.2);
+    std::fs::write(dir.join("short.toml"), &text).unwrap();
+    let out = hexadob(dir, &["simulate", "short.toml"]);
+    assert_ok(&out);
+    let folder = dir.join("out").join("paper-case1-hover");
+    assert_eq!(metrics(&folder)["scenario"], "paper-case1-hover");
+    assert!(
+        stdout(&out).contains("wrote out/paper-case1-hover"),
+        "{}",
+        stdout(&out)
+    );
+
+    // A scenario without a name is named after its file; a name that is not a
+    // plain file name still gives one folder inside out/.
+    let unnamed = text.replace("name = \"paper-case1-hover\"", "name = \"\"");
+    assert_ne!(unnamed, text);
+    std::fs::write(dir.join("my-run.toml"), &unnamed).unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "my-run.toml"]));
+    assert!(dir.join("out/my-run/metrics.json").is_file());
+    let odd = text.replace("name = \"paper-case1-hover\"", "name = \"../up/there\"");
+    std::fs::write(dir.join("odd.toml"), &odd).unwrap();
+    assert_ok(&hexadob(dir, &["simulate", "odd.toml"]));
+    assert!(dir.join("out/_up_there/metrics.json").is_file());
+    assert!(!dir.join("up").exists());
+}
+
+#[test]
+fn the_torque_entry_run_diverges_as_expected_and_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let text = shortened_preset(dir, "paper-case3-hover", 0.5);
+    let torque = text
+        .replace(
+            "name = \"paper-case3-hover\"",
+            &format!("name = \"{}\"", hexadob_study::TORQUE_RUN),
+        )
+        .replace("entry = \"input\"", "entry = \"torque\"");
+    std::fs::write(dir.join("torque.toml"), &torque).unwrap();
+    std::fs::write(
+        dir.join("other.toml"),
+        torque.replace("-torque-entry", "-mine"),
+    )
+    .unwrap();
+    for args in [
+        &["simulate", "torque.toml", "--out", "o"][..],
+        &["bench", "torque.toml", "--repeat", "1"][..],
+    ] {
+        let out = hexadob(dir, args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains("the run diverged, as expected (eq. 13 read literally"),
+            "{err}"
+        );
+        assert!(err.contains("diverged at t = "), "{err}");
+    }
+    // The same divergence of any other scenario is not labelled expected.
+    let out = hexadob(dir, &["simulate", "other.toml", "--out", "o"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!stderr(&out).contains("as expected"), "{}", stderr(&out));
+    assert!(!dir.join("o").exists());
 }
 
 #[test]

@@ -1,68 +1,33 @@
-//! `hexadob design [--preset NAME | --config FILE] [--json]`: the LQR design
+//! `hexadob design (--preset NAME | SCENARIO.toml) [--json]`: the LQR design
 //! (eqs. 20–24) of a scenario's controller on its nominal vehicle, and the
 //! robustness figure δ_G of Theorem 9 for its observer bandwidths.
 
 use crate::exit::{bad_input, bad_input_error};
-use crate::input_file::{read_text_capped, SCENARIO_TOML_MAX_BYTES};
-use crate::presets;
-use crate::report::print;
+use crate::scenario_source::ScenarioArgs;
+use crate::stdout::print;
 use clap::Args;
 use hexadob_design::error::fmt_num;
 use hexadob_design::robustness::L1Settings;
 use hexadob_design::DesignError;
+use hexadob_report::design_summary::LqrReport;
 use hexadob_sim::scenario::ControllerKind;
-use hexadob_sim::{ControllerDesign, Scenario, SimError};
-use nalgebra::SMatrix;
-use serde_json::json;
-use std::fmt::Write as _;
-use std::path::PathBuf;
-
-/// Arguments of `hexadob design`.
-#[derive(Debug, Args)]
-#[group(required = true, multiple = false, id = "source")]
-pub struct DesignSource {
-    /// Use a built-in scenario (list them with `hexadob presets`).
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
-    /// A scenario file (TOML) whose `[vehicle]` and `[controller]` are designed.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-}
+use hexadob_sim::{ControllerDesign, SimError};
 
 /// Arguments of `hexadob design`.
 #[derive(Debug, Args)]
 pub struct DesignArgs {
-    /// Where the vehicle and weights come from.
+    /// The scenario whose `[vehicle]` and `[controller]` are designed.
     #[command(flatten)]
-    pub source: DesignSource,
+    pub source: ScenarioArgs,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
 }
 
-fn load(source: &DesignSource) -> anyhow::Result<(Scenario, String)> {
-    match (&source.preset, &source.config) {
-        (Some(name), _) => Ok((presets::scenario(name)?, format!("preset {name}"))),
-        (None, Some(path)) => {
-            let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES)
-                .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;
-            let scenario = Scenario::from_toml_str(&text)
-                .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-            Ok((scenario, path.display().to_string()))
-        }
-        (None, None) => Err(bad_input("give --preset NAME or --config FILE")),
-    }
-}
-
-fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
-    (0..R)
-        .map(|i| (0..C).map(|j| m[(i, j)]).collect())
-        .collect()
-}
-
 /// Runs `hexadob design`.
 pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
-    let (scenario, origin) = load(&args.source)?;
+    let loaded = args.source.load()?;
+    let (scenario, origin) = (&loaded.scenario, &loaded.origin);
     let c = &scenario.controller;
     if c.kind == ControllerKind::Pid {
         return Err(bad_input(format!(
@@ -70,11 +35,10 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
              of eqs. 20-23 (kind = \"lqr\" or \"lqr+dob\")"
         )));
     }
-    let design = ControllerDesign::for_scenario(&scenario).map_err(|e| match e {
+    let design = ControllerDesign::for_scenario(scenario).map_err(|e| match e {
         SimError::Design { source } => bad_input_error(source).context(origin.clone()),
         other => anyhow::Error::new(other).context(origin.clone()),
     })?;
-    let v_nominal = design.v_nominal;
     let dg = design
         .delta_g(&L1Settings::default())
         .map_err(|e| match e {
@@ -97,64 +61,21 @@ pub fn run(args: &DesignArgs) -> anyhow::Result<()> {
             "{origin}: the LQR design has no CARE solution"
         ));
     };
-    let poles: Vec<[f64; 2]> = design
-        .closed_loop_poles
-        .iter()
-        .map(|p| [p.re, p.im])
-        .collect();
-
+    let report = LqrReport {
+        scenario,
+        origin,
+        design: &design,
+        s: &s,
+        residual,
+        iterations,
+        delta_g: &dg,
+    };
     if args.json {
-        let out = json!({
-            "scenario": scenario.name,
-            "v_nominal": [v_nominal[0], v_nominal[1], v_nominal[2]],
-            "k": rows(&design.k),
-            "s": rows(&s),
-            "closed_loop_poles": poles,
-            "care_relative_residual": residual,
-            "care_iterations": iterations,
-            "observer_bandwidth_rad_s": c.observer_bandwidth_rad_s,
-            "delta_g": dg.value,
-            "delta_g_error_estimate": dg.error_estimate,
-            "delta_g_row_norms": dg.row_norms,
-            "delta_g_converged": dg.converged,
-        });
-        print(&format!("{}\n", serde_json::to_string_pretty(&out)?))
+        print(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report.json())?
+        ))
     } else {
-        let mut t = String::new();
-        writeln!(t, "LQR design of {origin} (eqs. 20-24)")?;
-        writeln!(
-            t,
-            "V^N (eq. 11)        = {:.6e}, {:.6e}, {:.6e}",
-            v_nominal[0], v_nominal[1], v_nominal[2]
-        )?;
-        writeln!(t, "K (eq. 23), u = -K x, columns x1(3) x2(3) x3(3):")?;
-        for i in 0..3 {
-            let row: Vec<String> = (0..9)
-                .map(|j| format!("{:11.4e}", design.k[(i, j)]))
-                .collect();
-            writeln!(t, "  {}", row.join(" "))?;
-        }
-        writeln!(t, "closed-loop poles of A - BK (eq. 24):")?;
-        for p in &poles {
-            writeln!(t, "  {:12.5e} {:+12.5e}i rad/s", p[0], p[1])?;
-        }
-        writeln!(
-            t,
-            "CARE relative residual {:.3e} ({} iterations)",
-            residual, iterations
-        )?;
-        writeln!(
-            t,
-            "observer bandwidths g = {:?} rad/s; delta_G (Theorem 9) = {:.6e} (+/- {:.1e}){}",
-            c.observer_bandwidth_rad_s,
-            dg.value,
-            dg.error_estimate,
-            if dg.converged {
-                ""
-            } else {
-                " (not converged to the requested accuracy)"
-            }
-        )?;
-        print(&t)
+        print(&report.text())
     }
 }
