@@ -52,6 +52,8 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// Run a Monte Carlo campaign of a dispersed scenario: runs.csv, summary.json.
     Montecarlo(commands::montecarlo::MonteCarloArgs),
+    /// Merge the shard folders of a Monte Carlo campaign into the unsharded campaign's files.
+    Merge(commands::merge::MergeArgs),
     /// List the built-in scenarios, or print one as an editable file.
     Presets(commands::presets::PresetsArgs),
     /// Time a scenario's closed loop: controller steps per second, realtime factor.
@@ -77,6 +79,7 @@ fn main() -> ExitCode {
         Command::Design(args) => commands::design::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Montecarlo(args) => commands::montecarlo::run(&args),
+        Command::Merge(args) => commands::merge::run(&args),
         Command::Presets(args) => commands::presets::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Reproduce(args) => commands::reproduce::run(&args),

@@ -101,7 +101,7 @@ fn a_campaign_writes_one_row_per_run_and_a_summary_that_agrees() {
     assert_eq!(stderr(&out), "");
     assert_eq!(stdout(&out).lines().count(), 1, "{}", stdout(&out));
     let mc = dir.join("mc");
-    for f in ["runs.csv", "summary.json", "scenario.toml"] {
+    for f in ["runs.parquet", "runs.csv", "summary.json", "scenario.toml"] {
         assert!(mc.join(f).is_file(), "{f}");
     }
 
@@ -155,6 +155,72 @@ fn a_campaign_writes_one_row_per_run_and_a_summary_that_agrees() {
     assert_eq!(s["metrics"]["ultimate_bound_phi_deg"]["count"], 30);
     assert!(s["vehicle_steps_per_s"].as_f64().unwrap() > 0.0);
     assert_eq!(s["vehicle_steps"], 30 * 1000);
+}
+
+/// Every cell of runs.parquet against the same cell of runs.csv: the same
+/// column names in the same order, integers and booleans equal, doubles equal
+/// bit for bit (CSV's shortest round-trip decimal parsed back), nulls where the
+/// CSV field is empty.
+fn assert_parquet_equals_csv(dir: &Path) {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let mut csv = csv::Reader::from_path(dir.join("runs.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(str::to_owned).collect();
+    let records: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    let file = std::fs::File::open(dir.join("runs.parquet")).unwrap();
+    let reader = SerializedFileReader::new(file).unwrap();
+    let names: Vec<String> = reader
+        .metadata()
+        .file_metadata()
+        .schema()
+        .get_fields()
+        .iter()
+        .map(|f| f.name().to_owned())
+        .collect();
+    assert_eq!(names, header);
+    let rows: Vec<parquet::record::Row> = reader
+        .get_row_iter(None)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(rows.len(), records.len());
+    for (k, (row, record)) in rows.iter().zip(&records).enumerate() {
+        let cells: Vec<&Field> = row.get_column_iter().map(|(_, f)| f).collect();
+        assert_eq!(cells.len(), record.len(), "row {k}");
+        for (j, (cell, text)) in cells.iter().zip(record.iter()).enumerate() {
+            let same = match cell {
+                Field::ULong(v) => j < 2 && text.parse::<u64>() == Ok(*v),
+                Field::Double(v) => text.parse::<f64>().map(f64::to_bits) == Ok(v.to_bits()),
+                Field::Bool(b) => text == b.to_string(),
+                Field::Null => text.is_empty(),
+                _ => false,
+            };
+            assert!(
+                same,
+                "row {k}, {}: parquet {cell:?}, csv {text:?}",
+                header[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn runs_parquet_holds_the_csv_rows_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_scenario(dir);
+    let args = [
+        "montecarlo",
+        "s.toml",
+        "--runs",
+        "9",
+        "--seed",
+        "3",
+        "--out",
+        "mc",
+    ];
+    assert_ok(&hexadob(dir, &args));
+    assert_parquet_equals_csv(&dir.join("mc"));
 }
 
 #[test]
@@ -217,4 +283,202 @@ fn bad_settings_exit_2_naming_the_flag_and_write_nothing() {
     }
     let entries: Vec<_> = std::fs::read_dir(dir).unwrap().collect();
     assert_eq!(entries.len(), 1, "only s.toml is left");
+}
+
+/// summary.json without the wall time and the steps per second from it.
+fn summary_without_wall_time(dir: &Path) -> serde_json::Value {
+    let mut s = summary(dir);
+    let map = s.as_object_mut().unwrap();
+    assert!(map.remove("wall_time_s").is_some());
+    assert!(map.remove("vehicle_steps_per_s").is_some());
+    s
+}
+
+/// The files of `a` and `b` are the same bytes (summary.json: but for wall time).
+fn assert_same_campaign_files(a: &Path, b: &Path) {
+    for f in ["runs.parquet", "runs.csv", "scenario.toml"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+    assert_eq!(summary_without_wall_time(a), summary_without_wall_time(b));
+}
+
+#[test]
+fn merged_shards_are_the_unsharded_campaign_byte_for_byte() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_scenario(dir);
+    let run = |out: &str, extra: &[&str]| {
+        let mut args = vec!["montecarlo", "s.toml", "--runs", "11", "--seed", "5"];
+        args.extend(extra);
+        args.extend(["--out", out]);
+        assert_ok(&hexadob(dir, &args));
+    };
+    run("all", &[]);
+    for i in 1..=3 {
+        run(&format!("s{i}"), &["--shard", &format!("{i}/3")]);
+    }
+    // Any order of the folders.
+    let out = hexadob(dir, &["merge", "s3", "s1", "s2", "--out", "merged"]);
+    assert_ok(&out);
+    assert!(
+        stdout(&out).contains("merged 3 shards, 11 runs"),
+        "{}",
+        stdout(&out)
+    );
+    assert_same_campaign_files(&dir.join("all"), &dir.join("merged"));
+    assert_parquet_equals_csv(&dir.join("merged"));
+    // The wall time is the shards' sum.
+    let wall: f64 = (1..=3)
+        .map(|i| {
+            summary(&dir.join(format!("s{i}")))["wall_time_s"]
+                .as_f64()
+                .unwrap()
+        })
+        .sum();
+    assert_eq!(
+        summary(&dir.join("merged"))["wall_time_s"]
+            .as_f64()
+            .unwrap(),
+        wall
+    );
+}
+
+#[test]
+fn merge_refuses_shards_of_other_campaigns_missing_or_twice_naming_the_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_scenario(dir);
+    let run = |out: &str, seed: &str, shard: &str| {
+        let args = [
+            "montecarlo",
+            "s.toml",
+            "--runs",
+            "5",
+            "--seed",
+            seed,
+            "--shard",
+            shard,
+            "--out",
+            out,
+        ];
+        assert_ok(&hexadob(dir, &args));
+    };
+    run("a1", "1", "1/2");
+    run("a2", "1", "2/2");
+    run("b2", "2", "2/2");
+    run("c2", "1", "2/3");
+    // Another scenario: the same campaign of a 2 s run.
+    let text = std::fs::read_to_string(dir.join("s.toml")).unwrap();
+    std::fs::write(
+        dir.join("t.toml"),
+        text.replace("duration_s = 1.0", "duration_s = 2.0"),
+    )
+    .unwrap();
+    let args = [
+        "montecarlo",
+        "t.toml",
+        "--runs",
+        "5",
+        "--seed",
+        "1",
+        "--shard",
+        "2/2",
+        "--out",
+        "d2",
+    ];
+    assert_ok(&hexadob(dir, &args));
+    std::fs::create_dir(dir.join("empty")).unwrap();
+    for (folders, needles) in [
+        (
+            &["a1", "b2"][..],
+            &["b2", "seed 2 differs from 1", "a1"][..],
+        ),
+        (&["a1", "d2"], &["d2", "scenario_sha256"]),
+        (&["a1", "c2"], &["c2", "shard count 3 differs from 2"]),
+        (&["a1"], &["shard 2/2 is missing"]),
+        (&["a1", "a2", "a2"], &["both shard 2/2"]),
+        (&["a1", "empty"], &["empty", "not a Monte Carlo folder"]),
+    ] {
+        let mut args = vec!["merge"];
+        args.extend(folders);
+        args.extend(["--out", "m"]);
+        let out = hexadob(dir, &args);
+        assert_eq!(out.status.code(), Some(2), "{folders:?}: {}", stderr(&out));
+        for n in needles {
+            assert!(stderr(&out).contains(n), "{folders:?}: {}", stderr(&out));
+        }
+        assert!(!dir.join("m").exists(), "{folders:?}");
+    }
+    // Edited summaries: another version, a run count that is not the shard's.
+    let edit = |folder: &str, from: &str, to: &str| {
+        let path = dir.join(folder).join("summary.json");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains(from), "{text}");
+        std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    };
+    let version = format!("\"hexadob_version\": \"{}\"", env!("CARGO_PKG_VERSION"));
+    for (folder, from, to, needles) in [
+        (
+            "a2",
+            version.as_str(),
+            "\"hexadob_version\": \"0.0.1\"",
+            &["a2", "hexadob_version 0.0.1 differs"][..],
+        ),
+        (
+            "a1",
+            version.as_str(),
+            "\"hexadob_version\": \"0.0.1\"",
+            &["a1", "written by hexadob 0.0.1"],
+        ),
+        (
+            "a2",
+            "\"runs\": 2,",
+            "\"runs\": 3,",
+            &["a2", "says 3 runs", "has 2"],
+        ),
+    ] {
+        edit(folder, from, to);
+        let out = hexadob(dir, &["merge", "a1", "a2", "--out", "m"]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        for n in needles {
+            assert!(stderr(&out).contains(n), "{}", stderr(&out));
+        }
+        edit(folder, to, from);
+    }
+    assert_ok(&hexadob(dir, &["merge", "a1", "a2", "--out", "m"]));
+    // Into one of its own shard folders, or from too many folders: refused.
+    let out = hexadob(dir, &["merge", "a1", "a2", "--out", "a2"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--out a2 is one of the shard folders"),
+        "{}",
+        stderr(&out)
+    );
+    let many: Vec<String> = (0..1001).map(|i| format!("x{i}")).collect();
+    let mut args = vec!["merge"];
+    args.extend(many.iter().map(String::as_str));
+    args.extend(["--out", "m2"]);
+    let out = hexadob(dir, &args);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("1001 shard folders given, more than the 1000"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_dir_all(dir.join("m")).unwrap();
+    // A row that is not the one its place needs: shard 2's rows in shard 1's folder.
+    std::fs::copy(dir.join("a2/runs.parquet"), dir.join("a1/runs.parquet")).unwrap();
+    let out = hexadob(dir, &["merge", "a1", "a2", "--out", "m"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("a1"), "{}", stderr(&out));
+    assert!(!dir.join("m").exists());
 }

@@ -194,12 +194,89 @@ pub fn scenario_sha256(scenario: &Scenario) -> Result<String, CampaignError> {
         .collect())
 }
 
-/// Controller steps a row's run simulated.
-fn vehicle_steps(row: &RunRow, scenario: &Scenario) -> u64 {
-    let t_s = row
-        .diverged_at_s()
-        .unwrap_or(scenario.simulation.duration_s);
-    (t_s * scenario.controller.rate_hz).round() as u64
+/// The summary's accumulators, fed one run at a time in run-index order: the
+/// failure count, the divergences, the vehicle steps and, per metric, the
+/// values of the completed runs. [`run_campaign`] feeds it from the runs, a
+/// merge of shards from their tables; the same rows in the same order give
+/// the same summary, bit for bit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignTally {
+    duration_s: f64,
+    rate_hz: f64,
+    count: FailureCount,
+    diverged: u64,
+    steps: u64,
+    values: Vec<Vec<f64>>,
+}
+
+impl CampaignTally {
+    /// An empty tally of a campaign of `scenario` (its duration and
+    /// controller rate give a completed run's vehicle steps).
+    pub fn new(scenario: &Scenario) -> Self {
+        Self {
+            duration_s: scenario.simulation.duration_s,
+            rate_hz: scenario.controller.rate_hz,
+            count: FailureCount::default(),
+            diverged: 0,
+            steps: 0,
+            values: vec![Vec::new(); METRICS.len()],
+        }
+    }
+
+    /// Counts one run: whether `[failure]` failed it, when it diverged (if it
+    /// did), its figures (if it completed).
+    pub fn add(&mut self, failed: bool, diverged_at_s: Option<f64>, metrics: Option<&RowMetrics>) {
+        self.count.add(failed);
+        self.diverged += u64::from(diverged_at_s.is_some());
+        // Controller steps simulated: to the divergence, or to the end.
+        let t_s = diverged_at_s.unwrap_or(self.duration_s);
+        self.steps += (t_s * self.rate_hz).round() as u64;
+        if let Some(m) = metrics {
+            for (v, (_, get)) in self.values.iter_mut().zip(METRICS) {
+                v.push(get(m));
+            }
+        }
+    }
+
+    /// Counts one run's row.
+    pub fn add_row(&mut self, row: &RunRow) {
+        self.add(row.verdict.failed(), row.diverged_at_s(), row.metrics());
+    }
+
+    /// The summary of the counted runs of `settings`, which took
+    /// `wall_time_s`.
+    pub fn finish(
+        self,
+        settings: &CampaignSettings,
+        scenario_sha256: String,
+        wall_time_s: f64,
+    ) -> CampaignSummary {
+        CampaignSummary {
+            settings: *settings,
+            runs: self.count.runs,
+            failures: self.count.failures,
+            diverged: self.diverged,
+            failure_probability: self.count.probability(),
+            failure_wilson_95: self.count.wilson_95(),
+            metrics: METRICS
+                .iter()
+                .zip(&self.values)
+                .map(|((name, _), v)| MetricRow {
+                    name,
+                    summary: summarize(v),
+                })
+                .collect(),
+            vehicle_steps: self.steps,
+            wall_time_s,
+            vehicle_steps_per_s: if wall_time_s > 0.0 {
+                self.steps as f64 / wall_time_s
+            } else {
+                0.0
+            },
+            scenario_sha256,
+            version: env!("CARGO_PKG_VERSION"),
+        }
+    }
 }
 
 /// Runs the campaign of `scenario` (its `[[dispersion]]` and `[failure]`, with
@@ -221,10 +298,7 @@ where
     let mc = MonteCarlo::new(scenario, settings.seed)?;
     let scenario_sha256 = scenario_sha256(scenario)?;
     let start = Instant::now();
-    let mut count = FailureCount::default();
-    let mut diverged = 0;
-    let mut steps = 0;
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); METRICS.len()];
+    let mut tally = CampaignTally::new(mc.base());
     let mut indices = settings.shard.run_indices(settings.runs);
     let mut chunk = Vec::with_capacity(CHUNK_RUNS);
     loop {
@@ -237,14 +311,7 @@ where
             chunk.par_iter().map(|&k| mc.simulate(k, series)).collect();
         for row in rows {
             let row = row?;
-            count.add(row.verdict.failed());
-            diverged += u64::from(row.diverged());
-            steps += vehicle_steps(&row, mc.base());
-            if let Some(m) = row.metrics() {
-                for (v, (_, get)) in values.iter_mut().zip(METRICS) {
-                    v.push(get(m));
-                }
-            }
+            tally.add_row(&row);
             sink(&row).map_err(|source| CampaignError::Sink {
                 run_index: row.run_index,
                 source,
@@ -252,31 +319,7 @@ where
         }
     }
     let wall_time_s = start.elapsed().as_secs_f64();
-    Ok(CampaignSummary {
-        settings: *settings,
-        runs: count.runs,
-        failures: count.failures,
-        diverged,
-        failure_probability: count.probability(),
-        failure_wilson_95: count.wilson_95(),
-        metrics: METRICS
-            .iter()
-            .zip(&values)
-            .map(|((name, _), v)| MetricRow {
-                name,
-                summary: summarize(v),
-            })
-            .collect(),
-        vehicle_steps: steps,
-        wall_time_s,
-        vehicle_steps_per_s: if wall_time_s > 0.0 {
-            steps as f64 / wall_time_s
-        } else {
-            0.0
-        },
-        scenario_sha256,
-        version: env!("CARGO_PKG_VERSION"),
-    })
+    Ok(tally.finish(settings, scenario_sha256, wall_time_s))
 }
 
 #[cfg(test)]

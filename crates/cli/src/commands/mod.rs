@@ -3,7 +3,9 @@
 pub mod bench;
 pub mod design;
 pub mod lqr;
+pub mod merge;
 pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
+pub mod runs_table;
 pub mod simulate;

@@ -1,9 +1,11 @@
 //! `hexadob montecarlo (--preset NAME | SCENARIO.toml) --runs N [--seed S]
 //! [--shard I/N] --out DIR [--force]`: a Monte Carlo campaign of a scenario's
 //! `[[dispersion]]`s (issue 13), run on all cores by
-//! [`hexadob_study::montecarlo`], written as `runs.csv` (one row per run,
-//! streamed in run-index order), `summary.json` and `scenario.toml`.
+//! [`hexadob_study::montecarlo`], written as `runs.parquet` and `runs.csv`
+//! (one row per run, streamed in run-index order; [`super::runs_table`]),
+//! `summary.json` and `scenario.toml`.
 
+use super::runs_table::{self, TableRow};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
@@ -11,14 +13,14 @@ use crate::report::sig4;
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
-use hexadob_sim::monte_carlo::{MonteCarlo, RunRow};
+use hexadob_sim::monte_carlo::MonteCarlo;
 use hexadob_sim::stats::{Interval, QuantileEstimate};
 use hexadob_study::montecarlo::{
-    run_campaign, CampaignError, CampaignSettings, CampaignSummary, Shard, METRICS,
+    run_campaign, CampaignError, CampaignSettings, CampaignSummary, Shard,
 };
 use serde_json::{json, Value};
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write as _};
 use std::path::PathBuf;
 
 /// Arguments of `hexadob montecarlo`.
@@ -65,30 +67,6 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
         other => other.to_string(),
     })?;
     Ok(shard)
-}
-
-/// The header of `runs.csv`: run_index, seed, the dispersed field paths, the
-/// metrics of [`METRICS`], failed, diverged, diverged_at_s.
-pub fn runs_header(columns: &[String]) -> Vec<String> {
-    let mut header = vec!["run_index".to_owned(), "seed".to_owned()];
-    header.extend(columns.iter().cloned());
-    header.extend(METRICS.iter().map(|(name, _)| (*name).to_owned()));
-    header.extend(["failed", "diverged", "diverged_at_s"].map(str::to_owned));
-    header
-}
-
-/// One row of `runs.csv` (a diverged run's metrics are empty fields).
-pub fn runs_record(row: &RunRow) -> Vec<String> {
-    let mut record = vec![row.run_index.to_string(), row.seed.to_string()];
-    record.extend(row.dispersed.iter().map(f64::to_string));
-    match row.metrics() {
-        Some(m) => record.extend(METRICS.iter().map(|(_, get)| get(m).to_string())),
-        None => record.extend(METRICS.iter().map(|_| String::new())),
-    }
-    record.push(row.verdict.failed().to_string());
-    record.push(row.diverged().to_string());
-    record.push(row.diverged_at_s().map_or(String::new(), |t| t.to_string()));
-    record
 }
 
 fn interval(i: Option<Interval>) -> Value {
@@ -153,7 +131,7 @@ fn campaign_error(e: CampaignError, origin: &str) -> anyhow::Error {
         CampaignError::BadRuns { .. } | CampaignError::BadShard(_) => bad_input(format!("--{e}")),
         CampaignError::Sim(e) => sim_error(e, origin),
         CampaignError::Encode(_) => bad_input_error(e),
-        CampaignError::Sink { .. } => anyhow::Error::new(e).context("cannot write runs.csv"),
+        CampaignError::Sink { .. } => anyhow::Error::new(e).context("cannot write the runs' table"),
     }
 }
 
@@ -178,13 +156,17 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
 
     let file = File::create_new(dir.join("runs.csv")).with_context(cannot_write)?;
     let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    csv.write_record(runs_header(&columns))
+    csv.write_record(runs_table::header(&columns))
+        .with_context(cannot_write)?;
+    let mut parquet = runs_table::create_parquet(&dir.join("runs.parquet"), &columns)
         .with_context(cannot_write)?;
     let total = settings.shard.run_indices(settings.runs).count();
     let bar = progress::fraction_bar(format!("{} runs of {}", total, loaded.display_name));
     let mut done = 0usize;
     let result = run_campaign(&loaded.scenario, &loaded.series(), &settings, |row| {
-        csv.write_record(runs_record(row))?;
+        let row = TableRow::from(row);
+        csv.write_record(runs_table::csv_record(&row))?;
+        parquet.push(row)?;
         done += 1;
         progress::set_fraction(&bar, done as f64 / total.max(1) as f64);
         Ok(())
@@ -193,6 +175,11 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let summary = result.map_err(|e| campaign_error(e, &loaded.origin))?;
     csv.flush().with_context(cannot_write)?;
     drop(csv);
+    parquet
+        .finish()
+        .with_context(cannot_write)?
+        .flush()
+        .with_context(cannot_write)?;
 
     let (scenario, copies) = loaded.for_run_folder();
     (|| {
@@ -223,7 +210,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{} ({}): {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.csv, summary.json, scenario.toml\n",
+            "{} ({}): {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
             summary.runs,
