@@ -6,7 +6,36 @@ use std::process::Output;
 
 mod common;
 
-use common::{hexadob, stderr, stdout};
+use common::{stderr, stdout};
+
+/// The variables a campaign takes its shard from when `--shard` is absent.
+const SHARD_VARS: [&str; 6] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_STEP",
+    "JOB_COMPLETION_INDEX",
+];
+
+/// Runs hexadob in `cwd` with `env` and none of [`SHARD_VARS`] but those in
+/// `env` (so that the tests mean the same inside a Slurm job).
+fn hexadob_env(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_hexadob"));
+    for var in SHARD_VARS {
+        command.env_remove(var);
+    }
+    command
+        .current_dir(cwd)
+        .args(args)
+        .envs(env.iter().copied())
+        .output()
+        .expect("cannot run hexadob")
+}
+
+fn hexadob(cwd: &Path, args: &[&str]) -> Output {
+    hexadob_env(cwd, args, &[])
+}
 
 fn assert_ok(out: &Output) {
     assert_eq!(
@@ -481,4 +510,82 @@ fn merge_refuses_shards_of_other_campaigns_missing_or_twice_naming_the_folder() 
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("a1"), "{}", stderr(&out));
     assert!(!dir.join("m").exists());
+}
+
+#[test]
+fn the_shard_comes_from_a_slurm_array_task_or_a_kubernetes_completion_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_scenario(dir);
+    let args = |out: &'static str| {
+        [
+            "montecarlo",
+            "s.toml",
+            "--runs",
+            "7",
+            "--seed",
+            "4",
+            "--out",
+            out,
+        ]
+    };
+    assert_ok(&hexadob(
+        dir,
+        &[&args("flag")[..], &["--shard", "2/3"]].concat(),
+    ));
+    // --array=5-7: task 6 is shard 2/3.
+    let slurm = [
+        ("SLURM_ARRAY_TASK_ID", "6"),
+        ("SLURM_ARRAY_TASK_MIN", "5"),
+        ("SLURM_ARRAY_TASK_MAX", "7"),
+        ("SLURM_ARRAY_TASK_COUNT", "3"),
+    ];
+    let out = hexadob_env(dir, &args("slurm"), &slurm);
+    assert_ok(&out);
+    assert!(
+        stdout(&out).contains("(shard 2/3 from SLURM_ARRAY_TASK_ID): 2 runs"),
+        "{}",
+        stdout(&out)
+    );
+    let out = hexadob_env(
+        dir,
+        &[&args("k8s")[..], &["--shards", "3"]].concat(),
+        &[("JOB_COMPLETION_INDEX", "1")],
+    );
+    assert_ok(&out);
+    assert!(
+        stdout(&out).contains("(shard 2/3 from JOB_COMPLETION_INDEX)"),
+        "{}",
+        stdout(&out)
+    );
+    for other in ["slurm", "k8s"] {
+        assert_same_campaign_files(&dir.join("flag"), &dir.join(other));
+    }
+    // --shard wins over the environment.
+    let out = hexadob_env(
+        dir,
+        &[&args("flag2")[..], &["--shard", "1/1"]].concat(),
+        &slurm,
+    );
+    assert_ok(&out);
+    assert_eq!(summary(&dir.join("flag2"))["runs"], 7);
+    // Refusals: exit 2, the variable named, nothing written.
+    for (env, extra, needle) in [
+        (
+            &[("JOB_COMPLETION_INDEX", "1")][..],
+            &[][..],
+            "JOB_COMPLETION_INDEX=1 is set: give --shards N",
+        ),
+        (&slurm[..1], &[], "SLURM_ARRAY_TASK_MIN is not"),
+        (
+            &[],
+            &["--shards", "2"],
+            "--shards 2 needs JOB_COMPLETION_INDEX",
+        ),
+    ] {
+        let out = hexadob_env(dir, &[&args("bad")[..], extra].concat(), env);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{}", stderr(&out));
+        assert!(!dir.join("bad").exists());
+    }
 }

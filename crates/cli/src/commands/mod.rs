@@ -8,4 +8,5 @@ pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
 pub mod runs_table;
+pub mod shard_env;
 pub mod simulate;

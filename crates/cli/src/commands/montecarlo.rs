@@ -6,6 +6,7 @@
 //! `summary.json` and `scenario.toml`.
 
 use super::runs_table::{self, TableRow};
+use super::shard_env;
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
@@ -36,8 +37,15 @@ pub struct MonteCarloArgs {
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
     /// Run only the runs k with k mod N = I - 1 (1-based I of N shards).
+    /// Without it, a Slurm array task runs shard SLURM_ARRAY_TASK_ID -
+    /// SLURM_ARRAY_TASK_MIN + 1 of SLURM_ARRAY_TASK_COUNT, and a Kubernetes
+    /// Indexed Job's pod shard JOB_COMPLETION_INDEX + 1 of --shards N.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// N, the shard count with JOB_COMPLETION_INDEX (a Kubernetes Indexed
+    /// Job of N completions).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<u64>,
     /// Output folder (see `hexadob simulate --help`: a new one appears
     /// complete or not at all; only hexadob's own files are replaced).
     #[arg(long, value_name = "DIR")]
@@ -138,10 +146,13 @@ fn campaign_error(e: CampaignError, origin: &str) -> anyhow::Error {
 /// Runs `hexadob montecarlo`.
 pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let loaded = args.source.load()?;
+    let (shard, shard_source) =
+        shard_env::resolve(args.shard, args.shards, &|name| std::env::var(name).ok())
+            .map_err(bad_input)?;
     let settings = CampaignSettings {
         runs: args.runs,
         seed: args.seed,
-        shard: args.shard.unwrap_or(Shard::WHOLE),
+        shard,
     };
     // Bad settings or dispersions fail before the output folder is touched.
     settings
@@ -210,9 +221,10 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{} ({}): {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, scenario.toml\n",
+            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
+            shard_source.note(&shard),
             summary.runs,
             summary.failures,
             summary.diverged,
