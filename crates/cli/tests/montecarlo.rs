@@ -130,7 +130,13 @@ fn a_campaign_writes_one_row_per_run_and_a_summary_that_agrees() {
     assert_eq!(stderr(&out), "");
     assert_eq!(stdout(&out).lines().count(), 1, "{}", stdout(&out));
     let mc = dir.join("mc");
-    for f in ["runs.parquet", "runs.csv", "summary.json", "scenario.toml"] {
+    for f in [
+        "runs.parquet",
+        "runs.csv",
+        "summary.json",
+        "report.html",
+        "scenario.toml",
+    ] {
         assert!(mc.join(f).is_file(), "{f}");
     }
 
@@ -325,7 +331,20 @@ fn summary_without_wall_time(dir: &Path) -> serde_json::Value {
 
 /// The files of `a` and `b` are the same bytes (summary.json: but for wall time).
 fn assert_same_campaign_files(a: &Path, b: &Path) {
-    for f in ["runs.parquet", "runs.csv", "scenario.toml"] {
+    let replays = |d: &Path| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(d.join("replay"))
+            .unwrap()
+            .map(|e| format!("replay/{}", e.unwrap().file_name().to_string_lossy()))
+            .collect();
+        names.sort();
+        names
+    };
+    let (ra, rb) = (replays(a), replays(b));
+    assert_eq!(ra, rb);
+    assert!(!ra.is_empty());
+    let mut files = vec!["runs.parquet", "runs.csv", "scenario.toml", "report.html"];
+    files.extend(ra.iter().map(String::as_str));
+    for f in files {
         let (x, y) = (
             std::fs::read(a.join(f)).unwrap(),
             std::fs::read(b.join(f)).unwrap(),
@@ -588,4 +607,92 @@ fn the_shard_comes_from_a_slurm_array_task_or_a_kubernetes_completion_index() {
         assert!(stderr(&out).contains(needle), "{}", stderr(&out));
         assert!(!dir.join("bad").exists());
     }
+}
+
+#[test]
+fn the_report_lists_the_worst_runs_and_each_replays_as_one_simulate_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_scenario(dir);
+    let args = [
+        "montecarlo",
+        "s.toml",
+        "--runs",
+        "12",
+        "--seed",
+        "2",
+        "--out",
+        "mc",
+    ];
+    assert_ok(&hexadob(dir, &args));
+    let mc = dir.join("mc");
+    let html = std::fs::read_to_string(mc.join("report.html")).unwrap();
+    for needle in ["Wilson", "Empirical CDFs", "<svg", "Worst runs", "p99"] {
+        assert!(html.contains(needle), "{needle}");
+    }
+    // The worst 5 by their largest ultimate bound over the axes (none diverged).
+    let mut reader = csv::Reader::from_path(mc.join("runs.csv")).unwrap();
+    let mut runs: Vec<(f64, u64, csv::StringRecord)> = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            let ub = (11..14)
+                .map(|c| r[c].parse::<f64>().unwrap())
+                .fold(f64::MIN, f64::max);
+            (ub, r[0].parse().unwrap(), r)
+        })
+        .collect();
+    runs.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let mut replays: Vec<String> = std::fs::read_dir(mc.join("replay"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    replays.sort();
+    let mut expected: Vec<String> = runs[..5]
+        .iter()
+        .map(|r| format!("run-{}.toml", r.1))
+        .collect();
+    expected.sort();
+    assert_eq!(replays, expected);
+    // In the report, worst first, each with its command.
+    let positions: Vec<usize> = runs[..5]
+        .iter()
+        .map(|r| {
+            html.find(&format!(
+                "hexadob simulate replay/run-{}.toml --out run-{}",
+                r.1, r.1
+            ))
+            .unwrap()
+        })
+        .collect();
+    assert!(positions.windows(2).all(|w| w[0] < w[1]), "{positions:?}");
+    // The worst run, replayed from the campaign folder: its row's figures, bit for bit.
+    let (_, k, row) = &runs[0];
+    let replay = format!("replay/run-{k}.toml");
+    let out = hexadob(&mc, &["simulate", &replay, "--out", "../replayed"]);
+    assert_ok(&out);
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("replayed/metrics.json")).unwrap())
+            .unwrap();
+    for (i, axis) in ["phi", "theta", "psi"].iter().enumerate() {
+        let a = &m["axes"][axis];
+        assert_eq!(
+            a["ultimate_bound_deg"].as_f64(),
+            Some(row[11 + i].parse().unwrap()),
+            "{axis}"
+        );
+        assert_eq!(
+            a["rms_err_deg"].as_f64(),
+            Some(row[14 + i].parse().unwrap()),
+            "{axis}"
+        );
+        assert_eq!(
+            a["max_abs_err_deg"].as_f64(),
+            Some(row[17 + i].parse().unwrap()),
+            "{axis}"
+        );
+    }
+    // Its scenario holds the row's drawn values and no dispersions.
+    let text = std::fs::read_to_string(mc.join(&replay)).unwrap();
+    assert!(!text.contains("[[dispersion]]"), "{text}");
 }

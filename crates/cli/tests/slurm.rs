@@ -137,7 +137,7 @@ fn a_slurm_array_and_its_merge_give_the_unsharded_campaign_bit_for_bit() {
     );
     assert_eq!(whole.status.code(), Some(0), "{}", stderr(&whole));
     let (merged, all) = (dir.join("mc/merged"), dir.join("all"));
-    for f in ["runs.parquet", "runs.csv", "scenario.toml"] {
+    for f in ["runs.parquet", "runs.csv", "scenario.toml", "report.html"] {
         let same = std::fs::read(merged.join(f)).unwrap() == std::fs::read(all.join(f)).unwrap();
         assert!(
             same,

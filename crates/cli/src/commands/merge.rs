@@ -13,13 +13,15 @@
 //! duplicated or foreign row is refused naming the folder and the row. The
 //! summary is computed from the merged rows by the same accumulators
 //! ([`CampaignTally`]) in the same order as in the unsharded run, so
-//! `runs.parquet`, `runs.csv`, `summary.json` and `scenario.toml` are the
+//! `runs.parquet`, `runs.csv`, `summary.json`, `report.html` (with `replay/`)
+//! and `scenario.toml` are the
 //! unsharded run's, bit for bit, except for the wall time (here the sum of the
 //! shards', the campaign's compute time) and the steps per second from it.
 //!
 //! **Memory.** One row group ([`runs_table::ROW_GROUP_RUNS`] rows, about
 //! 200 kB) per shard: [`MAX_SHARDS`] shards at most, 200 MB at that cap.
 
+use super::campaign_report;
 use super::montecarlo::summary_json;
 use super::runs_table::{self, ParquetRunsReader};
 use crate::exit::bad_input;
@@ -336,6 +338,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
         std::fs::write(dir.join("scenario.toml"), &scenario_text)
             .context("cannot write scenario.toml")?;
+        campaign_report::write(dir, &summary, &scenario, &first.scenario, &columns)?;
         for (rel, bytes) in &copies {
             let path = dir.join(rel);
             if let Some(parent) = path.parent() {
@@ -352,7 +355,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{}: merged {count} shards, {} runs, {} failed, {} diverged; wrote {}: runs.parquet, runs.csv, summary.json, scenario.toml\n",
+            "{}: merged {count} shards, {} runs, {} failed, {} diverged; wrote {}: runs.parquet, runs.csv, summary.json, report.html, scenario.toml\n",
             first.scenario,
             summary.runs,
             summary.failures,

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod campaign_report;
 pub mod design;
 pub mod lqr;
 pub mod merge;

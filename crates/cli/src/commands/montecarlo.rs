@@ -3,8 +3,10 @@
 //! `[[dispersion]]`s (issue 13), run on all cores by
 //! [`hexadob_study::montecarlo`], written as `runs.parquet` and `runs.csv`
 //! (one row per run, streamed in run-index order; [`super::runs_table`]),
-//! `summary.json` and `scenario.toml`.
+//! `summary.json`, `report.html` with `replay/` ([`super::campaign_report`])
+//! and `scenario.toml`.
 
+use super::campaign_report;
 use super::runs_table::{self, TableRow};
 use super::shard_env;
 use crate::exit::{bad_input, bad_input_error};
@@ -200,6 +202,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
             .to_toml_string()
             .context("cannot encode the scenario")?;
         std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
+        campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns)?;
         for (rel, bytes) in &copies {
             let path = dir.join(rel);
             if let Some(parent) = path.parent() {
@@ -221,7 +224,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, scenario.toml\n",
+            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, report.html, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
             shard_source.note(&shard),
