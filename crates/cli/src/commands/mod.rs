@@ -1,9 +1,13 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod campaign_report;
 pub mod design;
 pub mod lqr;
+pub mod merge;
 pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
+pub mod runs_table;
+pub mod shard_env;
 pub mod simulate;
