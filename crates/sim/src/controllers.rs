@@ -122,14 +122,35 @@ pub enum FlightController {
     F32(Box<AttitudeController<f32>>),
 }
 
-fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> ControllerSettings<T> {
+/// The mixer's rotor layout: eq. 9's hexarotor, or the scenario's `[airframe]`
+/// normalised by the nominal vehicle ([`crate::airframe::flight_mixer_geometry`]).
+fn mixer_geometry(scenario: &Scenario) -> Result<RotorGeometry<f64>, SimError> {
+    match &scenario.airframe {
+        None => Ok(RotorGeometry::hexarotor_eq9()),
+        Some(airframe) => crate::airframe::flight_mixer_geometry(airframe, &scenario.vehicle),
+    }
+}
+
+fn settings<T: Real>(
+    scenario: &Scenario,
+    design: &ControllerDesign,
+    geometry: &RotorGeometry<f64>,
+) -> ControllerSettings<T> {
     let c = &scenario.controller;
     let v = design.v_nominal.map(T::lit);
     let law = FeedbackLaw::Lqr(design.k.map(T::lit));
     let mixer = match scenario.actuators.model {
         ActuatorModel::Ideal => None,
         ActuatorModel::Rotors => Some((
-            RotorGeometry::hexarotor_eq9(),
+            match &scenario.airframe {
+                // Built in T directly, as before airframes existed (bit for bit).
+                None => RotorGeometry::hexarotor_eq9(),
+                Some(_) => RotorGeometry {
+                    angle_rad: geometry.angle_rad.map(T::lit),
+                    arm_ratio: geometry.arm_ratio.map(T::lit),
+                    spin: geometry.spin.map(T::lit),
+                },
+            },
             MixerLimits {
                 speed_min_rad_s: T::lit(scenario.actuators.speed_min_rad_s),
                 speed_max_rad_s: T::lit(scenario.actuators.speed_max_rad_s),
@@ -208,6 +229,7 @@ impl FlightController {
     pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
         let err = |source: hexadob_control::SettingsError| SimError::Controller { source };
         check_envelope(scenario)?;
+        let geometry = mixer_geometry(scenario)?;
         let u_t = 6.0 * scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
         let representable = match scenario.controller.precision {
             Precision::F64 => u_t.is_finite(),
@@ -230,10 +252,12 @@ impl FlightController {
         }
         Ok(match scenario.controller.precision {
             Precision::F64 => Self::F64(Box::new(
-                AttitudeController::new(settings::<f64>(scenario, design)).map_err(err)?,
+                AttitudeController::new(settings::<f64>(scenario, design, &geometry))
+                    .map_err(err)?,
             )),
             Precision::F32 => Self::F32(Box::new(
-                AttitudeController::new(settings::<f32>(scenario, design)).map_err(err)?,
+                AttitudeController::new(settings::<f32>(scenario, design, &geometry))
+                    .map_err(err)?,
             )),
         })
     }

@@ -9,6 +9,8 @@
 //!
 //! | module | holds |
 //! |---|---|
+//! | [`airframe`] | rotor geometry (named layouts or a rotor list) → the 6×N effectiveness matrix, PX4's convention |
+//! | [`px4_params`] | PX4 geometry (`CA_ROTOR*`) from an airframe script or a QGroundControl `.params` export |
 //! | [`vehicle`] | Table 1 parameters, V of eq. 11, rotor torques of eq. 9 |
 //! | [`plant`] | quaternion attitude (eq. 2), Euler's equation (eq. 4), RK4, Euler angles (eq. 1) |
 //! | [`euler_tracking`] | eq. 1 read backwards sample after sample, mostly without atan2 |
@@ -50,6 +52,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod airframe;
 pub mod controllers;
 pub mod dispersion;
 pub mod distributions;
@@ -61,6 +64,7 @@ pub mod field_path;
 pub mod metrics;
 pub mod monte_carlo;
 pub mod plant;
+pub mod px4_params;
 pub mod rotors;
 pub mod run;
 pub mod scenario;

@@ -10,7 +10,8 @@
 //! 3. the actuators take the command: `ideal` applies τ = J·V·(u + w_in) with
 //!    the *true* J and V = diag(s)·V(true vehicle); `rotors` sends the ω² to the
 //!    rotor bank (limits, motor lag) and τ = s∘τ_eq9(ω²(t)) with the true b, k,
-//!    d; a torque-entry disturbance adds w in N·m (eq. 13 read literally), an
+//!    d — or, with `[airframe]`, τ = s∘(E·ω²(t)) with the moment rows of the
+//!    true airframe's effectiveness E ([`crate::airframe`]); a torque-entry disturbance adds w in N·m (eq. 13 read literally), an
 //!    input-entry one adds J·V·w (PAPER-NOTES);
 //! 4. the true total disturbance of eq. 26, Δ = (V^N)⁻¹·ẍ1 − u_applied, is
 //!    evaluated exactly from the plant's own derivative at t_k: Ω̇ from
@@ -33,6 +34,7 @@
 //! [`SampleSink::RECORDS`] is `false`); a `Vec<Sample>` keeps every sample
 //! (what [`Simulation::run`] returns: for short runs and tests).
 
+use crate::airframe::{effectiveness, rotor_moments_b_nm};
 use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
@@ -46,7 +48,7 @@ use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
 use hexadob_design::error::Num;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix6xX, UnitQuaternion, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -250,6 +252,9 @@ struct World {
     sensors: Sensors,
     /// True vehicle.
     truth: VehicleParams,
+    /// E (6×N) of the true airframe when the scenario has `[airframe]`; `None`:
+    /// the rotor torques are eq. 9 of `truth`, in eq. 9's own arithmetic.
+    airframe_e: Option<Matrix6xX<f64>>,
     /// s∘V(true vehicle), rad/s² per rad²/s².
     v_true: Vector3<f64>,
     /// J∘V of the true vehicle: torque per unit of u, N·m per rad²/s².
@@ -283,6 +288,15 @@ impl Simulation {
             omega_b_rad_s: omega0,
         };
         let plant = Plant::new(j_true, state);
+        let airframe_e = scenario.airframe.as_ref().map(|airframe| {
+            let s = &scenario.uncertainty.vehicle;
+            let rotors: Vec<_> = airframe
+                .rotors(&scenario.vehicle)
+                .iter()
+                .map(|r| r.scaled(s.arm, s.thrust_coeff, s.torque_coeff))
+                .collect();
+            effectiveness(&rotors)
+        });
         let hover_sq = scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
         let rotors = match scenario.actuators.model {
             ActuatorModel::Ideal => None,
@@ -304,6 +318,7 @@ impl Simulation {
                 disturbance,
                 sensors,
                 truth,
+                airframe_e,
                 v_true,
                 jv_true: j_true.component_mul(&v_true),
                 gain_scale,
@@ -408,9 +423,11 @@ impl World {
             Some(bank) => {
                 for (m, (t, w)) in tau.iter_mut().zip(w).enumerate() {
                     let omega_sq = bank.omega_sq_at(m as f64 * grid_s);
-                    let rotors = self
-                        .gain_scale
-                        .component_mul(&self.truth.rotor_torques_b_nm(&omega_sq));
+                    let moments = match &self.airframe_e {
+                        None => self.truth.rotor_torques_b_nm(&omega_sq),
+                        Some(e) => rotor_moments_b_nm(e, &omega_sq),
+                    };
+                    let rotors = self.gain_scale.component_mul(&moments);
                     *t = match entry {
                         Entry::Input => rotors + self.jv_true.component_mul(w),
                         Entry::Torque => rotors + w,

@@ -5,6 +5,7 @@
 //! | section | holds | default |
 //! |---|---|---|
 //! | `[vehicle]` | the *nominal* vehicle the controller is designed for (Table 1) | Table 1 |
+//! | `[airframe]` | the rotors: a named `layout` with `arm_m`, or `[[airframe.rotor]]` entries; their effectiveness matrix drives the plant's rotor torques ([`crate::airframe`]); needs `actuators.model = "rotors"` and, while the flight code's mixer is six-rotor, six rotors | the paper's hexarotor, eq. 9 |
 //! | `[actuators]` | `model = "ideal"` (J⁻¹τ = V·u reaches the plant, as in the paper) or `"rotors"` (mixer, speed limits, motor lag) | ideal |
 //! | `[uncertainty]` | the true vehicle: `input_gain_scale` s (V = diag(s)·V, the paper's V^Δ = 0.9·V^N is s = 1.9) and physical scales of J, b, k, d, m | none |
 //! | `[disturbance]` | w(t): sines (eq. 48), constants, steps, gusts, CSV series; `entry = "input"` or `"torque"` | none |
@@ -23,6 +24,7 @@
 //! [`Scenario::from_toml_str`] parses and validates; [`Scenario::to_toml_string`]
 //! writes a complete, editable file back.
 
+use crate::airframe::AirframeSettings;
 use crate::dispersion::DispersionSpec;
 use crate::disturbance::DisturbanceSettings;
 use crate::error::SimError;
@@ -45,6 +47,9 @@ pub struct Scenario {
     /// Nominal vehicle (Table 1).
     #[serde(default)]
     pub vehicle: VehicleParams,
+    /// The rotors' geometry (`None`: the paper's hexarotor of eq. 9, evaluated as eq. 9 is written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub airframe: Option<AirframeSettings>,
     /// Actuator model.
     #[serde(default)]
     pub actuators: ActuatorSection,
@@ -82,7 +87,8 @@ pub enum ActuatorModel {
     #[default]
     Ideal,
     /// The mixer turns (u_T, u) into six rotor speeds within limits, with an
-    /// optional motor lag; torques come from eq. 9 with the true b, k, d.
+    /// optional motor lag; torques come from eq. 9 with the true b, k, d, or
+    /// from the effectiveness of `[airframe]` when the scenario has one.
     Rotors,
 }
 

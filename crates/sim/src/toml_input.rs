@@ -151,6 +151,8 @@ exact_arrays! {
     controller_pid_bandwidth_rad_s => "controller.pid_bandwidth_rad_s",
     simulation_initial_attitude_deg => "simulation.initial_attitude_deg",
     simulation_initial_rate_deg_s => "simulation.initial_rate_deg_s",
+    airframe_rotor_position_m => "airframe.rotor[].position_m",
+    airframe_rotor_axis => "airframe.rotor[].axis",
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ impl Scenario {
     /// Checks every section; errors name the field and the reason.
     pub fn validate(&self) -> Result<(), SimError> {
         self.vehicle.validate_at("vehicle")?;
+        self.validate_airframe()?;
         if self.actuators.model == ActuatorModel::Rotors {
             let rotors = self.actuators.rotor_settings();
             rotors.validate_at("actuators")?;
@@ -47,6 +48,35 @@ impl Scenario {
         if !self.dispersion.is_empty() {
             crate::dispersion::Dispersions::new(self)?;
         }
+        Ok(())
+    }
+
+    /// `[airframe]`: its own checks, then what the run needs of it: rotors
+    /// modelled (ideal actuation applies J⁻¹τ = V·u of eq. 11 from
+    /// `[vehicle]`, which no airframe enters, so an airframe there would be
+    /// ignored) and a geometry the flight controller's six-rotor mixer can fly.
+    fn validate_airframe(&self) -> Result<(), SimError> {
+        let Some(airframe) = &self.airframe else {
+            return Ok(());
+        };
+        airframe.validate()?;
+        if self.actuators.model != ActuatorModel::Rotors {
+            return Err(SimError::invalid(
+                "airframe",
+                "acts through the rotors: set actuators.model = \"rotors\" (ideal actuation \
+                 applies J^-1 tau = V u of eq. 11 from [vehicle], which no airframe enters)",
+            ));
+        }
+        let geometry = crate::airframe::flight_mixer_geometry(airframe, &self.vehicle)?;
+        let rotors = self.actuators.rotor_settings();
+        hexadob_control::Mixer::new(
+            &geometry,
+            hexadob_control::MixerLimits {
+                speed_min_rad_s: rotors.speed_min_rad_s,
+                speed_max_rad_s: rotors.speed_max_rad_s,
+            },
+        )
+        .map_err(|source| SimError::Controller { source })?;
         Ok(())
     }
 
