@@ -56,6 +56,8 @@ enum Command {
     Presets(commands::presets::PresetsArgs),
     /// Time a scenario's closed loop: controller steps per second, realtime factor.
     Bench(commands::bench::BenchArgs),
+    /// Read PX4 rotor geometry: print its effectiveness matrix and the [airframe] section.
+    Airframe(commands::airframe::AirframeArgs),
     /// Reproduce the paper's section 5: all runs, figures, and a report with a verdict on each claim.
     Reproduce(commands::reproduce::ReproduceArgs),
 }
@@ -80,6 +82,7 @@ fn main() -> ExitCode {
         Command::Presets(args) => commands::presets::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Reproduce(args) => commands::reproduce::run(&args),
+        Command::Airframe(args) => commands::airframe::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
