@@ -66,6 +66,7 @@ pub const PRESETS: &[Preset] = presets![
     "tuned-case2-aggressive",
     "tuned-case3-hover",
     "tuned-case3-aggressive",
+    "hexa-x-550",
 ];
 
 impl Preset {
