@@ -154,13 +154,13 @@ impl Layout {
                 .find(|(a, _)| *a == d)
                 .map(|(_, cs)| *cs)
             };
-            // Reduce to the first quadrant by symmetry.
-            let (sx, a) = if deg.abs() > 90.0 {
-                (-1.0, 180.0 - deg.abs())
-            } else {
-                (1.0, deg.abs())
-            };
-            let sy = if deg < 0.0 { -1.0 } else { 1.0 };
+            // Reduce to the first quadrant by symmetry, without comparisons:
+            // a = 90 − |90 − |deg|| is |deg| up to 90° and 180 − |deg| beyond
+            // (exact for these angles); x changes sign beyond 90° (at exactly
+            // 90° x is 0 either way), y takes the sign of the angle.
+            let sx = (90.0 - deg.abs()).signum();
+            let a = 90.0 - (90.0 - deg.abs()).abs();
+            let sy = deg.signum();
             let (c, s) = exact(a).unwrap_or_else(|| {
                 let (s, c) = a.to_radians().sin_cos();
                 (c, s)
@@ -462,16 +462,7 @@ impl AirframeSettings {
                 let arm = self.arm_m.unwrap_or(vehicle.arm_m);
                 let ct = self.thrust_coeff_n_s2.unwrap_or(b);
                 let km = self.moment_ratio_m.unwrap_or(k_m);
-                layout
-                    .unit_rotors()
-                    .into_iter()
-                    .map(|([x, y], spin)| Rotor {
-                        position_m: Vector3::new(arm * x, arm * y, 0.0),
-                        axis: Vector3::new(0.0, 0.0, -1.0),
-                        thrust_coeff_n_s2: ct,
-                        moment_ratio_m: spin * km,
-                    })
-                    .collect()
+                layout_rotors(layout, arm, ct, km)
             }
             None => self
                 .rotor
@@ -491,14 +482,34 @@ impl AirframeSettings {
     }
 }
 
-/// The paper's hexarotor of eq. 9 for `vehicle` (its d, b and k) as rotors.
+/// The rotors of `layout` with arm `arm_m`, every c_T = `thrust_coeff_n_s2`
+/// and |k_M| = `moment_ratio_m` (the layout's spins give the signs), thrust up.
+pub fn layout_rotors(
+    layout: Layout,
+    arm_m: f64,
+    thrust_coeff_n_s2: f64,
+    moment_ratio_m: f64,
+) -> Vec<Rotor> {
+    layout
+        .unit_rotors()
+        .into_iter()
+        .map(|([x, y], spin)| Rotor {
+            position_m: Vector3::new(arm_m * x, arm_m * y, 0.0),
+            axis: Vector3::new(0.0, 0.0, -1.0),
+            thrust_coeff_n_s2,
+            moment_ratio_m: spin * moment_ratio_m,
+        })
+        .collect()
+}
+
+/// The paper's hexarotor of eq. 9 for `vehicle` (its d, b and k/b) as rotors.
 pub fn paper_hexa(vehicle: &VehicleParams) -> Vec<Rotor> {
-    AirframeSettings {
-        layout: Some(Layout::PaperHexa),
-        arm_m: Some(vehicle.arm_m),
-        ..AirframeSettings::default()
-    }
-    .rotors(vehicle)
+    layout_rotors(
+        Layout::PaperHexa,
+        vehicle.arm_m,
+        vehicle.thrust_coeff_n_s2,
+        vehicle.torque_coeff_nm_s2 / vehicle.thrust_coeff_n_s2,
+    )
 }
 
 /// Body moments (roll, pitch, yaw), N·m, of rotor speeds squared `omega_sq_rad2_s2`

@@ -142,6 +142,30 @@ fn every_layout_matches_its_hand_derived_matrix() {
 }
 
 #[test]
+fn layout_positions_are_exact_where_the_numbers_are() {
+    // √3/2, 1/2, 1/√2, 0 and 1 exactly as the constants (no sin/cos rounding:
+    // a rotor on an axis has exactly 0 in the other); 22.5° within an ulp.
+    for l in Layout::ALL {
+        let got = l.unit_rotors();
+        let hand = hand_layout(l);
+        assert_eq!(got.len(), hand.len());
+        for (i, (([x, y], spin), &(hx, hy, hs))) in got.iter().zip(&hand).enumerate() {
+            let tol = if matches!(l, Layout::OctaX) {
+                2.0 * EPS
+            } else {
+                0.0
+            };
+            assert!(
+                (x - hx).abs() <= tol && (y - hy).abs() <= tol && *spin == hs,
+                "{} rotor {}: ({x}, {y}, {spin}) vs ({hx}, {hy}, {hs})",
+                l.name(),
+                i + 1
+            );
+        }
+    }
+}
+
+#[test]
 fn layouts_are_balanced_and_have_full_rank_in_roll_pitch_yaw_thrust() {
     let vehicle = VehicleParams::table1();
     for l in Layout::ALL {
@@ -414,6 +438,17 @@ fn airframes_the_six_rotor_flight_mixer_cannot_fly_are_refused() {
         e.contains("airframe.rotor[0].axis") && e.contains("straight up"),
         "{e}"
     );
+    // Tilted by 0.01 rad about one axis: the vertical component is within
+    // the tolerance, the tilt is not.
+    for (axis, j) in [("[0.01, 0.0, -1.0]", 0), ("[0.0, 0.01, -1.0]", 1)] {
+        let e = parse_err(&six(&format!(
+            "[[airframe.rotor]]\nposition_m = [0.275, 0.0, 0.0]\naxis = {axis}\nmoment_ratio_m = 1.5445e-3\n"
+        )));
+        assert!(
+            e.contains("airframe.rotor[0].axis") && e.contains("straight up"),
+            "{j}: {e}"
+        );
+    }
     let e = parse_err(&six(
         "[[airframe.rotor]]\nposition_m = [0.0, 0.0, 0.1]\nmoment_ratio_m = 1.5445e-3\n",
     ));

@@ -260,7 +260,7 @@ fn files_that_cannot_be_used_are_refused_naming_the_line_and_parameter() {
         ),
         (
             "param set CA_ROTOR_COUNT 1\nparam set CA_ROTOR0_PX inf\n",
-            "line 2: CA_ROTOR0_PX",
+            "line 2: CA_ROTOR0_PX: \"inf\" is not a finite number",
         ),
         (
             "param set CA_ROTOR_COUNT 1\nparam set CA_ROTOR12_PX 0.1\n",
@@ -301,7 +301,11 @@ fn files_that_cannot_be_used_are_refused_naming_the_line_and_parameter() {
     }
     let huge = "#".repeat(MAX_PX4_PARAMS_BYTES + 1);
     assert!(matches!(err(&huge), Px4ParamsError::TooLarge { .. }));
-    assert!(read_px4_params(&"#".repeat(MAX_PX4_PARAMS_BYTES)).is_err());
+    // Exactly at the limit the file is read (and lacks CA_ROTOR_COUNT).
+    assert!(matches!(
+        err(&"#".repeat(MAX_PX4_PARAMS_BYTES)),
+        Px4ParamsError::Geometry { .. }
+    ));
     // Rotors beyond the count and other parameters are ignored, as PX4 does.
     let g = read_px4_params(&format!(
         "{PX4_4001_QUAD_X}param set CA_ROTOR7_PX 0.1\nparam set CA_ROTOR0_TILT 1\n"
