@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod airframe;
 pub mod bench;
 pub mod campaign_report;
 pub mod design;
