@@ -17,9 +17,9 @@
 //! time, so a merge writes it byte for byte as the unsharded run does.
 
 use super::runs_table::{ParquetRunsReader, TableRow};
-use hexadob_report::terminal::sig4;
 use anyhow::Context as _;
 use hexadob_plot::{render_svg, Color, Figure, LineStyle, Panel, Series};
+use hexadob_report::terminal::sig4;
 use hexadob_report::Document;
 use hexadob_sim::monte_carlo::MonteCarlo;
 use hexadob_sim::stats::{Interval, QuantileEstimate};
