@@ -7,18 +7,25 @@
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
+//! | [`campaign_table`] | a Monte Carlo campaign's table, one row per run: `runs.csv` records and `runs.parquet` written to and read from what the caller opens |
 //! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
+//! | [`shard_env`] | which shard a campaign runs: `--shard`, a Slurm array task or a Kubernetes completion index, from the environment the caller hands in |
+//! | [`shard_merge`] | the shards of one campaign put back together: their summaries checked, their rows in run-index order |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!
-//! Nothing here prints or touches files: the command reads and writes, this
-//! crate says what to run and what the results mean.
+//! Nothing here prints or touches files: the command opens, reads and writes
+//! them (handing this crate readers and writers), this crate says what to run
+//! and what the results mean.
 #![forbid(unsafe_code)]
 
 pub mod campaign;
+pub mod campaign_table;
 pub mod claims;
 pub mod montecarlo;
 pub mod presets;
 pub mod scenario_text;
+pub mod shard_env;
+pub mod shard_merge;
 pub mod tuning;
 pub mod vs_w;
 

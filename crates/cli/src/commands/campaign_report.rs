@@ -16,7 +16,7 @@
 //! through at most [`CDF_POINTS`] points. Nothing in it depends on the wall
 //! time, so a merge writes it byte for byte as the unsharded run does.
 
-use super::runs_table::{ParquetRunsReader, TableRow};
+use super::runs_table::{self, TableRow};
 use anyhow::Context as _;
 use hexadob_plot::{render_svg, Color, Figure, LineStyle, Panel, Series};
 use hexadob_report::terminal::sig4;
@@ -110,7 +110,7 @@ pub fn write(
     columns: &[String],
 ) -> anyhow::Result<()> {
     let path = dir.join("runs.parquet");
-    let mut reader = ParquetRunsReader::open(&path, columns)
+    let mut reader = runs_table::open_parquet(&path, columns)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let mut ub = Vec::new();
     let mut rms = Vec::new();

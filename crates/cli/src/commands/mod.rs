@@ -10,5 +10,4 @@ pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
 pub mod runs_table;
-pub mod shard_env;
 pub mod simulate;

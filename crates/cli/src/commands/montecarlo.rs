@@ -8,7 +8,6 @@
 
 use super::campaign_report;
 use super::runs_table::{self, TableRow};
-use super::shard_env;
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
@@ -21,6 +20,7 @@ use hexadob_sim::stats::{Interval, QuantileEstimate};
 use hexadob_study::montecarlo::{
     run_campaign, CampaignError, CampaignSettings, CampaignSummary, Shard,
 };
+use hexadob_study::shard_env;
 use serde_json::{json, Value};
 use std::fs::File;
 use std::io::{BufWriter, Write as _};
@@ -150,7 +150,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let loaded = args.source.load()?;
     let (shard, shard_source) =
         shard_env::resolve(args.shard, args.shards, &|name| std::env::var(name).ok())
-            .map_err(bad_input)?;
+            .map_err(bad_input_error)?;
     let settings = CampaignSettings {
         runs: args.runs,
         seed: args.seed,

@@ -9,8 +9,29 @@
 //! max − min + 1 = count when Slurm gives `SLURM_ARRAY_TASK_MAX`), since a shard index
 //! is its position in the range. `--shards N` inside a Slurm array must equal
 //! its task count. Every refusal names the variable or flag and its value.
+//!
+//! The environment is whatever the caller hands in (`env(NAME)`): reading
+//! the process's own is the command's job.
 
-use hexadob_study::montecarlo::Shard;
+use crate::montecarlo::{CampaignError, Shard};
+
+/// Why the environment and flags give no shard.
+#[derive(Debug, thiserror::Error)]
+pub enum ShardEnvError {
+    /// A variable or flag is malformed or disagrees with another (the
+    /// message names it and its value).
+    #[error("{0}")]
+    Setting(String),
+    /// The shard they give is out of range.
+    #[error(transparent)]
+    Shard(#[from] CampaignError),
+}
+
+impl From<String> for ShardEnvError {
+    fn from(why: String) -> Self {
+        ShardEnvError::Setting(why)
+    }
+}
 
 /// Where the shard came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,14 +59,14 @@ impl ShardSource {
 }
 
 /// Parses an environment variable as a whole number.
-fn number(env: &dyn Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, String> {
+fn number(env: &dyn Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, ShardEnvError> {
     match env(name) {
         None => Ok(None),
         Some(text) => text
             .trim()
             .parse::<u64>()
             .map(Some)
-            .map_err(|_| format!("{name}={text:?} is not a whole number")),
+            .map_err(|_| format!("{name}={text:?} is not a whole number").into()),
     }
 }
 
@@ -55,13 +76,13 @@ pub fn resolve(
     flag: Option<Shard>,
     shards: Option<u64>,
     env: &dyn Fn(&str) -> Option<String>,
-) -> Result<(Shard, ShardSource), String> {
+) -> Result<(Shard, ShardSource), ShardEnvError> {
     if let Some(shard) = flag {
         if shards.is_some() {
-            return Err(
+            return Err(ShardEnvError::Setting(
                 "--shards N goes with JOB_COMPLETION_INDEX; with --shard I/N give no --shards"
                     .into(),
-            );
+            ));
         }
         return Ok((shard, ShardSource::Flag));
     }
@@ -69,12 +90,13 @@ pub fn resolve(
         shard
             .validate()
             .map(|()| (shard, source))
-            .map_err(|e| e.to_string())
+            .map_err(ShardEnvError::from)
     };
     if let Some(id) = number(env, "SLURM_ARRAY_TASK_ID")? {
-        let need = |name: &str| -> Result<u64, String> {
+        let need = |name: &str| -> Result<u64, ShardEnvError> {
             number(env, name)?.ok_or_else(|| {
                 format!("SLURM_ARRAY_TASK_ID={id} is set but {name} is not: not a Slurm job array?")
+                    .into()
             })
         };
         let min = need("SLURM_ARRAY_TASK_MIN")?;
@@ -83,7 +105,7 @@ pub fn resolve(
             if step != 1 {
                 return Err(format!(
                     "SLURM_ARRAY_TASK_STEP={step}: shard an array of consecutive task ids (--array=1-N)"
-                ));
+                ).into());
             }
         }
         if let Some(max) = number(env, "SLURM_ARRAY_TASK_MAX")? {
@@ -91,19 +113,19 @@ pub fn resolve(
                 return Err(format!(
                     "SLURM_ARRAY_TASK_MIN={min}, SLURM_ARRAY_TASK_MAX={max} and SLURM_ARRAY_TASK_COUNT={count}: \
                      shard an array of consecutive task ids (--array=1-N)"
-                ));
+                ).into());
             }
         }
         if id < min || id - min >= count {
             return Err(format!(
                 "SLURM_ARRAY_TASK_ID={id} is outside the array's {count} tasks from SLURM_ARRAY_TASK_MIN={min}"
-            ));
+            ).into());
         }
         if let Some(n) = shards {
             if n != count {
-                return Err(format!(
-                    "--shards {n} disagrees with SLURM_ARRAY_TASK_COUNT={count}"
-                ));
+                return Err(
+                    format!("--shards {n} disagrees with SLURM_ARRAY_TASK_COUNT={count}").into(),
+                );
             }
         }
         let shard = Shard {
@@ -117,7 +139,7 @@ pub fn resolve(
             if index >= count {
                 return Err(format!(
                     "JOB_COMPLETION_INDEX={index} is not below --shards {count} (it counts from 0)"
-                ));
+                ).into());
             }
             checked(
                 Shard {
@@ -129,10 +151,12 @@ pub fn resolve(
         }
         (Some(index), None) => Err(format!(
             "JOB_COMPLETION_INDEX={index} is set: give --shards N (the Job's completions) or --shard I/N"
-        )),
+        )
+        .into()),
         (None, Some(n)) => Err(format!(
             "--shards {n} needs JOB_COMPLETION_INDEX (a Kubernetes Indexed Job); elsewhere give --shard I/N"
-        )),
+        )
+        .into()),
         (None, None) => Ok((Shard::WHOLE, ShardSource::Whole)),
     }
 }
@@ -151,7 +175,7 @@ mod tests {
             .iter()
             .map(|(k, v)| ((*k).to_owned(), (*v).to_owned()))
             .collect();
-        resolve(flag, shards, &|name: &str| map.get(name).cloned())
+        resolve(flag, shards, &|name: &str| map.get(name).cloned()).map_err(|e| e.to_string())
     }
 
     fn shard(index: u64, count: u64) -> Shard {
