@@ -9,12 +9,14 @@
 //! | [`run_figures`] | the figures of one run (attitude, errors, inputs, disturbance, rotors) |
 //! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
 //! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
+//! | [`campaign`] | the report of a Monte Carlo campaign: failures, quantiles, CDFs, the worst runs with their replay scenarios |
 //! | [`design_summary`] | what `hexadob design` prints: K, poles, CARE residual, δ_G |
 //!
 //! The writers and builders return text, documents and figures; nothing here
 //! prints or touches files: the caller writes them.
 #![forbid(unsafe_code)]
 
+pub mod campaign;
 pub mod design_summary;
 pub mod document;
 pub mod html;

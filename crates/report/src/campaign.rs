@@ -1,0 +1,396 @@
+//! `report.html` of a Monte Carlo campaign (issue 13), written by
+//! `montecarlo` and, identically, by `merge`: the failure rate with its Wilson
+//! interval, each metric's quantiles with their intervals, the empirical CDFs
+//! of the worst axis's ultimate bound and rms error and of the saturation
+//! share, and the worst runs with their seeds and the one-line `simulate`
+//! that replays each.
+//!
+//! The worst runs are the diverged ones (earliest divergence first), then the
+//! completed ones by their largest ultimate bound over the axes. Each gets
+//! `replay/run-K.toml`, the run's complete scenario (its drawn values and
+//! seeds, no dispersions: [`MonteCarlo::draw_from_seed`]), which a single
+//! `hexadob simulate replay/run-K.toml` runs bit for bit as the campaign did.
+//!
+//! The caller reads the rows back from `runs.parquet` and hands them to
+//! [`CampaignRows::add`]; the report keeps three values per completed run
+//! (24 bytes, 24 MB at the 10⁶-run cap) and draws each CDF through at most
+//! [`CDF_POINTS`] points. Nothing in it depends on the wall time, so a merge
+//! writes it byte for byte as the unsharded run does. [`CampaignRows::report`]
+//! returns the page and the replay scenarios; the caller writes them.
+
+use crate::terminal::sig4;
+use crate::Document;
+use hexadob_plot::{render_svg, Color, Figure, FigureError, LineStyle, Panel, Series};
+use hexadob_sim::monte_carlo::MonteCarlo;
+use hexadob_sim::stats::{Interval, QuantileEstimate};
+use hexadob_sim::{Scenario, SimError};
+use hexadob_study::campaign_table::TableRow;
+use hexadob_study::montecarlo::CampaignSummary;
+
+/// Worst runs listed (and given a replay scenario).
+pub const WORST_RUNS: usize = 5;
+
+/// Most points drawn per CDF.
+pub const CDF_POINTS: usize = 1001;
+
+/// How bad a run was: diverged runs first (earlier is worse), then the
+/// largest ultimate bound over the axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Badness {
+    diverged_at_s: Option<f64>,
+    ultimate_bound_deg: f64,
+}
+
+impl Badness {
+    fn of(row: &TableRow) -> Self {
+        Badness {
+            diverged_at_s: row.diverged_at_s,
+            ultimate_bound_deg: row.metrics.map_or(f64::NAN, |m| {
+                m.ultimate_bound_deg
+                    .iter()
+                    .copied()
+                    .fold(f64::MIN, f64::max)
+            }),
+        }
+    }
+
+    /// Whether `self` is worse than `other`.
+    fn worse_than(&self, other: &Self) -> bool {
+        match (self.diverged_at_s, other.diverged_at_s) {
+            (Some(a), Some(b)) => a < b,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => self.ultimate_bound_deg > other.ultimate_bound_deg,
+        }
+    }
+}
+
+/// The points of the empirical CDF of `values` (sorted in place): at most
+/// [`CDF_POINTS`], x = the i-th smallest value, y = i / n (i from 1).
+pub fn cdf_points(values: &mut [f64]) -> (Vec<f64>, Vec<f64>) {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        return (Vec::new(), Vec::new());
+    }
+    let points = n.min(CDF_POINTS);
+    let mut x = Vec::with_capacity(points);
+    let mut y = Vec::with_capacity(points);
+    for j in 0..points {
+        // Evenly spaced ranks, the first and the last always among them.
+        let i = if points == 1 {
+            n - 1
+        } else {
+            j * (n - 1) / (points - 1)
+        };
+        x.push(values[i]);
+        y.push((i + 1) as f64 / n as f64);
+    }
+    (x, y)
+}
+
+fn interval_text(i: Option<Interval>) -> String {
+    i.map_or("–".to_owned(), |i| {
+        format!("[{}, {}]", sig4(i.low), sig4(i.high))
+    })
+}
+
+fn quantile_text(q: &QuantileEstimate) -> String {
+    format!("{} {}", sig4(q.value), interval_text(q.interval_95))
+}
+
+/// Why a campaign's report cannot be made.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignReportError {
+    /// The CDF figure cannot be drawn.
+    #[error("cannot draw the campaign's CDFs")]
+    Figure(#[source] FigureError),
+    /// The scenario's dispersions cannot be drawn.
+    #[error("cannot draw the worst runs again")]
+    Dispersion(#[source] SimError),
+    /// A worst run cannot be drawn again.
+    #[error("cannot draw run {run} again")]
+    Draw {
+        /// k.
+        run: u64,
+        /// Why.
+        #[source]
+        source: SimError,
+    },
+    /// A worst run's scenario cannot be encoded.
+    #[error("cannot encode run {run}'s scenario")]
+    Encode {
+        /// k.
+        run: u64,
+        /// Why.
+        #[source]
+        source: SimError,
+    },
+}
+
+/// `report.html` of a campaign and its replay scenarios.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignReport {
+    /// The page.
+    pub html: String,
+    /// `replay/run-K.toml` of each worst run (path in the folder, text), in
+    /// the table's order; the page links them.
+    pub replays: Vec<(String, String)>,
+}
+
+/// The rows of a campaign, as the report keeps them: the three CDFs' values
+/// of each completed run and the worst runs.
+#[derive(Debug, Clone, Default)]
+pub struct CampaignRows {
+    ub: Vec<f64>,
+    rms: Vec<f64>,
+    sat: Vec<f64>,
+    worst: Vec<(Badness, TableRow)>,
+}
+
+impl CampaignRows {
+    /// No rows yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds the next row (in run-index order).
+    pub fn add(&mut self, row: TableRow) {
+        let worst = &mut self.worst;
+        if let Some(m) = &row.metrics {
+            self.ub.push(
+                m.ultimate_bound_deg
+                    .iter()
+                    .copied()
+                    .fold(f64::MIN, f64::max),
+            );
+            self.rms
+                .push(m.rms_err_deg.iter().copied().fold(f64::MIN, f64::max));
+            self.sat.push(m.saturation_fraction);
+        }
+        let b = Badness::of(&row);
+        // Keep the worst, in order; ties keep the lower run index first.
+        let at = worst
+            .iter()
+            .position(|(w, _)| b.worse_than(w))
+            .unwrap_or(worst.len());
+        if at < WORST_RUNS {
+            worst.insert(at, (b, row));
+            worst.truncate(WORST_RUNS);
+        }
+    }
+
+    /// The report of the campaign of `summary` with these rows. `scenario`
+    /// is the folder's `scenario.toml` (series files under `series/`),
+    /// `name` its display name.
+    pub fn report(
+        self,
+        summary: &CampaignSummary,
+        scenario: &Scenario,
+        name: &str,
+    ) -> Result<CampaignReport, CampaignReportError> {
+        let CampaignRows {
+            mut ub,
+            mut rms,
+            mut sat,
+            worst,
+        } = self;
+        let mut doc = Document::default();
+        doc.heading(1, format!("Monte Carlo campaign: {name}"), "campaign");
+        let s = &summary.settings;
+        doc.para(format!(
+            "{} runs of `{name}`, seed {}, scenario SHA-256 `{}`, hexadob {}. Run k depends on (seed, k) alone.",
+            s.runs, s.seed, summary.scenario_sha256, summary.version
+        ));
+        doc.heading(2, "Failures", "failures");
+        let p = summary.failure_probability.map_or("–".to_owned(), sig4);
+        doc.table(
+            vec![
+                "runs".into(),
+                "failed".into(),
+                "failure probability".into(),
+                "95 % Wilson interval".into(),
+                "diverged".into(),
+            ],
+            vec![vec![
+                summary.runs.to_string(),
+                summary.failures.to_string(),
+                p,
+                interval_text(summary.failure_wilson_95),
+                summary.diverged.to_string(),
+            ]],
+        );
+        let f = &scenario.failure;
+        doc.para(format!(
+            "A run fails (`[failure]`) when it diverges, its ultimate bound exceeds {}° on some axis, or its mixer saturates in more than {} % of its steps.",
+            sig4(f.max_ultimate_bound_deg),
+            sig4(f.max_saturation_percent)
+        ));
+        doc.heading(2, "Metrics over the completed runs", "metrics");
+        doc.para("p95 and p99 with their distribution-free 95 % order-statistic intervals (– where the runs are too few for one).");
+        let rows = summary
+            .metrics
+            .iter()
+            .map(|m| match &m.summary {
+                Some(q) => vec![
+                    format!("`{}`", m.name),
+                    q.count.to_string(),
+                    sig4(q.p50),
+                    quantile_text(&q.p95),
+                    quantile_text(&q.p99),
+                    sig4(q.max),
+                ],
+                None => vec![
+                    format!("`{}`", m.name),
+                    "0".into(),
+                    "–".into(),
+                    "–".into(),
+                    "–".into(),
+                    "–".into(),
+                ],
+            })
+            .collect();
+        doc.table(
+            ["metric", "runs", "p50", "p95 [95 %]", "p99 [95 %]", "max"]
+                .map(str::to_owned)
+                .to_vec(),
+            rows,
+        );
+
+        doc.heading(2, "Distributions", "distributions");
+        let panel = |title: &str, x_label: &str, values: &mut Vec<f64>, limit: Option<f64>| {
+            let (x, y) = cdf_points(values);
+            let mut p = Panel::new(title, x_label, "fraction of runs ≤ x")
+                .with_series(Series::new("", x, y, LineStyle::solid(Color::Blue)));
+            if let Some(l) = limit.filter(|l| l.is_finite()) {
+                p = p.with_series(Series::new(
+                    "failure limit",
+                    vec![l, l],
+                    vec![0.0, 1.0],
+                    LineStyle::dashed(Color::Red),
+                ));
+            }
+            p
+        };
+        let figure = Figure::new(
+            "Empirical CDFs over the completed runs",
+            1,
+            vec![
+                panel(
+                    "Ultimate bound, worst axis",
+                    "deg",
+                    &mut ub,
+                    Some(f.max_ultimate_bound_deg),
+                ),
+                panel("Rms error, worst axis", "deg", &mut rms, None),
+                panel(
+                    "Saturation share",
+                    "fraction of steps",
+                    &mut sat,
+                    Some(f.max_saturation_percent / 100.0),
+                ),
+            ],
+        );
+        if summary.runs > summary.diverged {
+            let svg = render_svg(&figure).map_err(CampaignReportError::Figure)?;
+            doc.figure(
+                "Empirical CDFs of the worst axis's ultimate bound and rms error and of the saturation share (dashed: the failure limit).",
+                "cdf",
+                svg,
+            );
+        } else {
+            doc.para("No run completed: no distribution to draw.");
+        }
+
+        doc.heading(2, "Worst runs", "worst");
+        doc.para("Diverged runs first (earliest first), then by the largest ultimate bound over the axes. Each replays as one `simulate` of its complete scenario, written beside this report.");
+        let mc = MonteCarlo::new(scenario, s.seed).map_err(CampaignReportError::Dispersion)?;
+        let mut table = Vec::new();
+        let mut commands = Vec::new();
+        let mut replays = Vec::new();
+        for (b, row) in &worst {
+            let k = row.run_index;
+            let mut draw = mc
+                .draw_from_seed(k, row.seed)
+                .map_err(|source| CampaignReportError::Draw { run: k, source })?;
+            // The replay scenario lives in replay/: its series are in ../series/.
+            for spec in &mut draw.scenario.disturbance.series {
+                spec.file = format!("../{}", spec.file);
+            }
+            let rel = format!("replay/run-{k}.toml");
+            let text = draw
+                .scenario
+                .to_toml_string()
+                .map_err(|source| CampaignReportError::Encode { run: k, source })?;
+            let outcome = match b.diverged_at_s {
+                Some(t) => format!("diverged at {} s", sig4(t)),
+                None => format!("ultimate bound {}°", sig4(b.ultimate_bound_deg)),
+            };
+            table.push(vec![
+                k.to_string(),
+                row.seed.to_string(),
+                outcome,
+                if row.failed { "yes" } else { "no" }.to_owned(),
+                format!("[{rel}]({rel})"),
+            ]);
+            commands.push(format!("hexadob simulate {rel} --out run-{k}"));
+            replays.push((rel, text));
+        }
+        doc.table(
+            ["run", "seed", "outcome", "failed", "scenario"]
+                .map(str::to_owned)
+                .to_vec(),
+            table,
+        );
+        if !commands.is_empty() {
+            doc.para("Replay, from this folder:");
+            doc.code(commands.join("\n"));
+        }
+        let html = crate::html::render(&doc, &format!("Monte Carlo campaign: {name}"));
+        Ok(CampaignReport { html, replays })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cdf_has_the_first_and_last_values_and_at_most_its_points() {
+        let mut v = vec![3.0, 1.0, 2.0];
+        assert_eq!(
+            cdf_points(&mut v),
+            (vec![1.0, 2.0, 3.0], vec![1.0 / 3.0, 2.0 / 3.0, 1.0])
+        );
+        let mut many: Vec<f64> = (0..5000).rev().map(f64::from).collect();
+        let (x, y) = cdf_points(&mut many);
+        assert_eq!(x.len(), CDF_POINTS);
+        assert_eq!((x[0], y[0]), (0.0, 1.0 / 5000.0));
+        assert_eq!((x[CDF_POINTS - 1], y[CDF_POINTS - 1]), (4999.0, 1.0));
+        // Evenly spaced ranks: x[j] = j·4999/1000 rounded down.
+        assert_eq!(x[500], 2499.0);
+        assert!(x.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(cdf_points(&mut []).0.len(), 0);
+        assert_eq!(cdf_points(&mut [7.0]), (vec![7.0], vec![1.0]));
+    }
+
+    #[test]
+    fn diverged_runs_are_worst_earliest_first_then_the_largest_bound() {
+        let d = |t| Badness {
+            diverged_at_s: Some(t),
+            ultimate_bound_deg: f64::NAN,
+        };
+        let c = |u| Badness {
+            diverged_at_s: None,
+            ultimate_bound_deg: u,
+        };
+        assert!(d(1.0).worse_than(&d(2.0)));
+        assert!(!d(2.0).worse_than(&d(1.0)));
+        assert!(!d(1.0).worse_than(&d(1.0)));
+        assert!(d(9.0).worse_than(&c(1e9)));
+        assert!(!c(1e9).worse_than(&d(9.0)));
+        assert!(c(2.0).worse_than(&c(1.0)));
+        assert!(!c(1.0).worse_than(&c(2.0)));
+        assert!(!c(1.0).worse_than(&c(1.0)));
+    }
+}
