@@ -12,19 +12,13 @@
 //! messages, never as a backtrace.
 #![forbid(unsafe_code)]
 
-mod atomic;
 mod commands;
 mod exit;
-mod figure_files;
-mod input_file;
-mod manifest;
 mod out_dir;
-mod output;
 mod presets;
 mod progress;
 mod scenario_source;
 mod signals;
-mod staging;
 mod stdout;
 
 use clap::{Parser, Subcommand};

@@ -2,20 +2,21 @@
 //! loading it with its disturbance series files, and sorting simulator
 //! errors into bad input (exit 2) and failed runs (exit 1).
 //!
-//! Every file is read with the caps of [`crate::input_file`]; a series file
-//! named by several `[[disturbance.series]]` entries is read and parsed once.
+//! Every file is read with the caps of [`hexadob_report::folder::input`]; a
+//! series file named by several `[[disturbance.series]]` entries is read and
+//! parsed once.
 //! [`LoadedScenario::for_run_folder`] gives the scenario as a run folder
 //! stores it: the series files are copied into the folder's `series/` and
 //! the scenario names the copies, so the folder's `scenario.toml` reruns as
 //! it is from any working directory.
 
 use crate::exit::bad_input;
-use crate::input_file::{
+use crate::presets;
+use clap::Args;
+use hexadob_report::folder::input::{
     read_capped, read_text_capped, size_text, SCENARIO_TOML_MAX_BYTES, SERIES_CSV_MAX_BYTES,
     SERIES_CSV_TOTAL_MAX_BYTES,
 };
-use crate::presets;
-use clap::Args;
 use hexadob_sim::{Scenario, SimError, Simulation, TimeSeries};
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};

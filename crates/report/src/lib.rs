@@ -10,15 +10,18 @@
 //! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
 //! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
 //! | [`campaign`] | the report of a Monte Carlo campaign: failures, quantiles, CDFs, the worst runs with their replay scenarios |
+//! | [`folder`] | the file layer: output folders written atomically with their manifest, capped input reads |
 //! | [`design_summary`] | what `hexadob design` prints: K, poles, CARE residual, δ_G |
 //!
 //! The writers and builders return text, documents and figures; nothing here
-//! prints or touches files: the caller writes them.
+//! prints. Only [`folder`] touches files: the output folders the command
+//! writes into, and the input files it reads.
 #![forbid(unsafe_code)]
 
 pub mod campaign;
 pub mod design_summary;
 pub mod document;
+pub mod folder;
 pub mod html;
 pub mod markdown;
 pub mod reproduce;

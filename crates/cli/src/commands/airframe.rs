@@ -13,7 +13,7 @@ use hexadob_sim::px4_params::{
 };
 
 use crate::exit::{bad_input, bad_input_error};
-use crate::input_file::read_text_capped;
+use hexadob_report::folder::input::read_text_capped;
 
 /// Arguments of `hexadob airframe`.
 #[derive(Debug, Args)]

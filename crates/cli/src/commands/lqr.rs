@@ -10,12 +10,12 @@
 //! outside the range of double precision) exits with code 2.
 
 use crate::exit::bad_input;
-use crate::input_file::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use crate::stdout::print;
 use clap::Args;
 use hexadob_design::care_file::CareProblem;
 use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
 use hexadob_design::DesignError;
+use hexadob_report::folder::input::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use hexadob_sim::toml_input::{shorten, MAX_QUOTE_BYTES};
 use nalgebra::DMatrix;
 use serde_json::json;

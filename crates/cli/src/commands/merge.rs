@@ -22,10 +22,10 @@ use super::campaign_report;
 use super::montecarlo::summary_json;
 use super::runs_table;
 use crate::exit::{bad_input, bad_input_error};
-use crate::input_file::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use crate::out_dir::{print_summary, OutputDir};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::folder::input::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use hexadob_sim::Scenario;
 use hexadob_study::montecarlo::{CampaignSettings, CampaignTally, Shard};
 use hexadob_study::shard_merge::{
@@ -39,7 +39,7 @@ use std::path::{Path, PathBuf};
 const SUMMARY_MAX_BYTES: u64 = 1 << 20;
 
 /// Largest series file copied from a shard's `series/`.
-const SERIES_MAX_BYTES: u64 = crate::input_file::SERIES_CSV_MAX_BYTES;
+const SERIES_MAX_BYTES: u64 = hexadob_report::folder::input::SERIES_CSV_MAX_BYTES;
 
 /// Arguments of `hexadob merge`.
 #[derive(Debug, Args)]

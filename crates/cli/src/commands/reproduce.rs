@@ -20,16 +20,16 @@
 //! A divergence is a result (reported, with its time and reason), not a
 //! failure of the command.
 
-use crate::atomic::write_atomic;
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
-use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
 use crate::scenario_source::sim_error;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
 use hexadob_plot::{render_png, render_svg};
+use hexadob_report::folder::atomic::write_atomic;
+use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
 use hexadob_report::reproduce::{
     self as content, terminal_summary, PaperFigure, RenderedFigure, ReportInput, RunRecord,
 };

@@ -4,11 +4,11 @@
 //! (default `out/<scenario name>`).
 
 use crate::out_dir::{print_summary, OutputDir};
-use crate::output::{write_run_files, RunRecorder};
 use crate::progress;
 use crate::scenario_source::{plain_file_name, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
 use hexadob_report::terminal::{sig4, summary_table};
 use hexadob_sim::SimError;
 use std::path::{Path, PathBuf};

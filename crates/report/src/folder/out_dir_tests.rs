@@ -2,21 +2,11 @@
 //! replacement, cleanup on failure.
 
 use super::*;
-use crate::exit::{code_for, EXIT_BAD_INPUT};
+use crate::folder::test_names as names;
 use std::fs;
 
-/// Names in `dir`, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 /// Writes `files` (path, content) into a prepared output and commits it.
-fn write_run(out: &Path, force: bool, files: &[(&str, &str)]) -> anyhow::Result<Manifest> {
+fn write_run(out: &Path, force: bool, files: &[(&str, &str)]) -> Result<Manifest, FolderError> {
     let dir = OutputDir::prepare(out, "test", force)?;
     for (rel, text) in files {
         let path = dir.staging().join(rel);
@@ -84,7 +74,7 @@ fn foreign_files_are_refused_before_the_run_and_kept_with_force() {
     fs::write(out.join("figs/notes.txt"), "note").unwrap();
 
     let err = OutputDir::prepare(&out, "test", false).unwrap_err();
-    assert_eq!(code_for(&err), EXIT_BAD_INPUT);
+    assert!(err.is_refusal(), "{err}");
     let msg = format!("{err:#}");
     // Sorted: analysis.md comes first; two more follow.
     assert!(
@@ -128,7 +118,7 @@ fn a_changed_file_is_the_users_and_is_never_overwritten() {
     // nothing in the folder changes.
     let before = Manifest::read(&out).unwrap();
     let err = write_run(&out, true, &[("report.md", "new"), ("other.txt", "o")]).unwrap_err();
-    assert_eq!(code_for(&err), EXIT_BAD_INPUT);
+    assert!(err.is_refusal(), "{err}");
     assert!(format!("{err:#}").contains("would overwrite"), "{err:#}");
     assert_eq!(
         fs::read_to_string(out.join("report.md")).unwrap(),
@@ -170,7 +160,7 @@ fn bad_places_are_refused_before_the_run() {
         (tmp.path().join(".."), "must name a folder"),
     ] {
         let err = OutputDir::prepare(&out, "test", true).unwrap_err();
-        assert_eq!(code_for(&err), EXIT_BAD_INPUT, "{out:?}");
+        assert!(err.is_refusal(), "{out:?}");
         assert!(format!("{err:#}").contains(needle), "{out:?}: {err:#}");
     }
     assert_eq!(names(tmp.path()), ["file"]);

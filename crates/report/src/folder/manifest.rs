@@ -229,11 +229,10 @@ impl Manifest {
             }
             Ok(_) => {}
         }
-        let bytes =
-            crate::input_file::read_capped(&path, MANIFEST_MAX_BYTES).map_err(|e| match e {
-                crate::input_file::ReadError::Io(e) => ManifestError::Io(e),
-                other => ManifestError::Malformed(other.to_string()),
-            })?;
+        let bytes = super::input::read_capped(&path, MANIFEST_MAX_BYTES).map_err(|e| match e {
+            super::input::ReadError::Io(e) => ManifestError::Io(e),
+            other => ManifestError::Malformed(other.to_string()),
+        })?;
         Self::parse(&bytes).map(Some)
     }
 

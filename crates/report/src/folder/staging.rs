@@ -16,7 +16,7 @@
 //! happens to match the pattern is never touched. A PID reused by a live
 //! process keeps the leftover until that process ends.
 
-use crate::manifest::{Manifest, MANIFEST_NAME};
+use super::manifest::{Manifest, MANIFEST_NAME};
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};

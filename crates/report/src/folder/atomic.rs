@@ -3,13 +3,7 @@
 //! It builds the new content under a hidden sibling name in the same
 //! directory (so the final step is a rename within one file system) and
 //! removes it again on any error. Whole output folders are
-//! [`crate::out_dir`]'s.
-
-// A general-purpose module inside the binary crate: not every command uses
-// every item (say, `render_png` or `LineStyle::with_width`), which would be
-// "never used" warnings in the binary build. The unit tests use all of it, so
-// the test build (clippy --all-targets) still reports code that is truly dead.
-#![cfg_attr(not(test), allow(dead_code))]
+//! [`super::OutputDir`]'s.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write as _};
@@ -97,16 +91,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Names in `dir`, sorted.
-    fn names(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
+    use crate::folder::test_names as names;
 
     #[test]
     fn write_atomic_creates_and_replaces_without_leftovers() {

@@ -5,7 +5,7 @@
 //! atomically (temporary file in the same directory, then rename), so no
 //! file is ever left half-written.
 
-use crate::atomic::write_atomic;
+use super::atomic::write_atomic;
 use hexadob_plot::{render_for_files, Figure, FigureError};
 use std::path::{Path, PathBuf};
 
@@ -31,7 +31,7 @@ pub enum WriteFigureError {
 /// returns the two paths, SVG first.
 ///
 /// If writing the PNG fails, the SVG written just before stays (write into a
-/// directory made with `out_dir::OutputDir` for all-or-nothing output). The
+/// directory made with [`super::OutputDir`] for all-or-nothing output). The
 /// directory must exist.
 pub fn write_figure(figure: &Figure, stem: &Path) -> Result<Vec<PathBuf>, WriteFigureError> {
     if stem.file_name().is_none() {

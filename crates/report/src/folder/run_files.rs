@@ -1,5 +1,5 @@
 //! The files of a run: `timeseries.csv`, `metrics.json`, `scenario.toml` and
-//! the figures of [`hexadob_report::run_figures`].
+//! the figures of [`crate::run_figures`].
 //!
 //! The time series is streamed: [`RunRecorder`] is the run's sample sink and
 //! writes each recorded sample as a CSV row as the simulation makes it (a csv
@@ -10,16 +10,56 @@
 //! Floats are written with Rust's shortest round-trip formatting, so reading
 //! the CSV back gives the recorded values bit for bit.
 
-use crate::figure_files::write_figure;
-use anyhow::Context as _;
-use hexadob_report::run_figures::run_figures;
-use hexadob_report::TraceBuffer;
+use super::figure_files::{write_figure, WriteFigureError};
+use crate::run_figures::run_figures;
+use crate::TraceBuffer;
 use hexadob_sim::run::{SampleSink, SinkError, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
-use hexadob_sim::{Metrics, Sample, Scenario};
+use hexadob_sim::{Metrics, Sample, Scenario, SimError};
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// Why a run's files could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFilesError {
+    /// A file cannot be created.
+    #[error("cannot create {}", path.display())]
+    Create {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file cannot be written.
+    #[error("cannot write {}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The CSV header cannot be written.
+    #[error("cannot write {}", path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: csv::Error,
+    },
+    /// The metrics cannot be encoded.
+    #[error("cannot encode metrics")]
+    Metrics(#[source] serde_json::Error),
+    /// The scenario cannot be encoded.
+    #[error("cannot encode the scenario")]
+    Scenario(#[source] SimError),
+    /// A figure cannot be drawn or written.
+    #[error(transparent)]
+    Figure(#[from] WriteFigureError),
+}
 
 /// The header of `timeseries.csv`: [`TIMESERIES_COLUMNS`], then
 /// [`ROTOR_COLUMNS`] when rotors are modelled.
@@ -73,14 +113,14 @@ impl<W: Write> CsvRows<W> {
 /// The samples as CSV text with [`timeseries_header`], one row per sample
 /// (what [`RunRecorder`] writes to the file, for tests).
 #[cfg(test)]
-pub fn timeseries_csv(samples: &[Sample], rotors_modelled: bool) -> anyhow::Result<Vec<u8>> {
+pub fn timeseries_csv(samples: &[Sample], rotors_modelled: bool) -> csv::Result<Vec<u8>> {
     let mut rows = CsvRows::new(Vec::new(), rotors_modelled)?;
     for sample in samples {
         rows.row(sample)?;
     }
     rows.writer
         .into_inner()
-        .map_err(|e| anyhow::anyhow!("cannot encode CSV: {}", e.error()))
+        .map_err(|e| csv::Error::from(e.into_error()))
 }
 
 /// The sample sink of a recorded run: each sample becomes a row of
@@ -98,11 +138,17 @@ type Observer<'a> = Box<dyn FnMut(&Sample) + 'a>;
 
 impl<'a> RunRecorder<'a> {
     /// Creates `path` (which must not exist) and writes the header.
-    pub fn create(path: &Path, rotors_modelled: bool) -> anyhow::Result<Self> {
-        let file =
-            File::create_new(path).with_context(|| format!("cannot create {}", path.display()))?;
-        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+    pub fn create(path: &Path, rotors_modelled: bool) -> Result<Self, RunFilesError> {
+        let file = File::create_new(path).map_err(|source| RunFilesError::Create {
+            path: path.to_owned(),
+            source,
+        })?;
+        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled).map_err(
+            |source| RunFilesError::Csv {
+                path: path.to_owned(),
+                source,
+            },
+        )?;
         Ok(RunRecorder {
             path: path.to_path_buf(),
             rows,
@@ -118,15 +164,19 @@ impl<'a> RunRecorder<'a> {
     }
 
     /// Flushes the file; returns its path and the figures' samples.
-    pub fn finish(self) -> anyhow::Result<(PathBuf, TraceBuffer)> {
+    pub fn finish(self) -> Result<(PathBuf, TraceBuffer), RunFilesError> {
         let path = self.path;
+        let cannot_write = |source| RunFilesError::Write {
+            path: path.clone(),
+            source,
+        };
         let file = self
             .rows
             .writer
             .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
+            .map_err(|e| cannot_write(e.into_error()))?;
         file.into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", path.display(), e.error()))?;
+            .map_err(|e| cannot_write(e.into_error()))?;
         Ok((path, self.figures))
     }
 }
@@ -143,14 +193,17 @@ impl SampleSink for RunRecorder<'_> {
 }
 
 /// The metrics as pretty-printed JSON, with a final newline.
-pub fn metrics_json(metrics: &Metrics) -> anyhow::Result<String> {
-    let mut text = serde_json::to_string_pretty(metrics).context("cannot encode metrics")?;
+pub fn metrics_json(metrics: &Metrics) -> Result<String, RunFilesError> {
+    let mut text = serde_json::to_string_pretty(metrics).map_err(RunFilesError::Metrics)?;
     text.push('\n');
     Ok(text)
 }
 
-fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<PathBuf> {
-    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, RunFilesError> {
+    std::fs::write(path, bytes).map_err(|source| RunFilesError::Write {
+        path: path.to_owned(),
+        source,
+    })?;
     Ok(path.to_path_buf())
 }
 
@@ -161,7 +214,7 @@ fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<PathBuf> {
 /// written.
 ///
 /// Files are written in place: call it on a directory being built by
-/// `out_dir::OutputDir` for all-or-nothing output.
+/// [`super::OutputDir`] for all-or-nothing output.
 pub fn write_run_files(
     dir: &Path,
     scenario: &Scenario,
@@ -169,14 +222,14 @@ pub fn write_run_files(
     figures: &TraceBuffer,
     rotors_modelled: bool,
     title: &str,
-) -> anyhow::Result<Vec<PathBuf>> {
+) -> Result<Vec<PathBuf>, RunFilesError> {
     let mut written = vec![
         write(&dir.join("metrics.json"), metrics_json(metrics)?.as_bytes())?,
         write(
             &dir.join("scenario.toml"),
             scenario
                 .to_toml_string()
-                .context("cannot encode the scenario")?
+                .map_err(RunFilesError::Scenario)?
                 .as_bytes(),
         )?,
     ];
@@ -244,7 +297,7 @@ mod tests {
                 timeseries_csv(&samples, rotors).unwrap()
             );
             assert_eq!(seen, samples.len());
-            let (t, _) = figures.trace(hexadob_report::trace_buffer::Channel::Err(1));
+            let (t, _) = figures.trace(crate::trace_buffer::Channel::Err(1));
             assert_eq!(t.len(), samples.len());
             // An existing file is never overwritten.
             assert!(RunRecorder::create(&path, rotors).is_err());

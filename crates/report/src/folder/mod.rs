@@ -1,0 +1,38 @@
+//! The file layer of hexadob's reports: the output folders a command writes
+//! (`--out DIR`), which never lose a user's file and never show a
+//! half-written one, and the capped reading of input files.
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`OutputDir`] (`out_dir`) | preparing DIR before a run, staging its output, committing it (atomic rename or file-by-file update under an incomplete manifest) |
+//! | [`manifest`] | `DIR/.hexadob-manifest.json`: which files hexadob wrote, with their stamps |
+//! | [`staging`] | the staging folders' names and the removal of those interrupted runs left |
+//! | [`signals`] | what a signal removes of the unfinished output (the command installs the handling) |
+//! | [`atomic`] | one file written atomically (temporary sibling, then rename) |
+//! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
+//! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
+//! | [`input`] | input files read with a size cap |
+//!
+//! Nothing here prints; errors carry their sources.
+
+pub mod atomic;
+pub mod figure_files;
+pub mod input;
+pub mod manifest;
+mod out_dir;
+pub mod run_files;
+pub mod signals;
+pub mod staging;
+
+pub use out_dir::{FolderError, OutputDir, NAME_MAX_BYTES};
+
+/// Names in `dir`, sorted (for the tests).
+#[cfg(test)]
+fn test_names(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
