@@ -27,13 +27,11 @@ use crate::scenario_source::sim_error;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
-use hexadob_plot::{render_png, render_svg};
-use hexadob_report::folder::atomic::write_atomic;
-use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
-use hexadob_report::reproduce::{
-    self as content, terminal_summary, PaperFigure, RenderedFigure, ReportInput, RunRecord,
+use hexadob_report::folder::reproduce_files::{
+    write_diverged_run, write_paper_figures, write_report, FinishedRun,
 };
-use hexadob_report::{html, markdown, TraceBuffer};
+use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
+use hexadob_report::reproduce::{terminal_summary, ReportInput, RunRecord};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{Scenario, SimError, Simulation};
 use hexadob_study::campaign;
@@ -43,7 +41,7 @@ use hexadob_study::vs_w::{has_external_disturbance, w_scale, VsWAccumulator};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// Which half of the report to run.
@@ -86,13 +84,6 @@ struct Job {
     half: Half,
     name: String,
     scenario: Scenario,
-}
-
-/// A finished run: what the report needs, and its samples for the figures
-/// (None for a run that diverged).
-struct Done {
-    record: RunRecord,
-    figures: Option<TraceBuffer>,
 }
 
 /// One progress bar over every task, each reporting its own fraction done.
@@ -146,14 +137,15 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let summary = (|| {
         let tmp = out.staging();
         let runs_started = Instant::now();
-        let done: Vec<Done> = jobs
+        let done: Vec<FinishedRun> = jobs
             .par_iter()
             .enumerate()
             .map(|(i, job)| run_job(job, tmp, &progress, i))
             .collect::<anyhow::Result<_>>()?;
         let runs_wall_s = runs_started.elapsed().as_secs_f64();
 
-        let figures = paper_figures(&halves, &done, tmp, &progress, jobs.len())?;
+        let figures =
+            write_paper_figures(&halves, &done, tmp, &|f| progress.set(jobs.len(), 0.9 * f))?;
         let records: Vec<RunRecord> = done.iter().map(|d| d.record.clone()).collect();
         let facts: Vec<RunFacts> = records.iter().map(|r| r.facts.clone()).collect();
         let claims_by_half: Vec<(Half, Vec<Claim>)> = halves
@@ -169,19 +161,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
             threads,
             runs_wall_s,
         };
-        let doc = content::build(&input);
-        let write = |name: &str, bytes: &[u8]| {
-            std::fs::write(tmp.join(name), bytes).with_context(|| format!("cannot write {name}"))
-        };
-        write("report.md", markdown::render(&doc).as_bytes())?;
-        write(
-            "report.html",
-            html::render(&doc, "hexadob reproduce: section 5").as_bytes(),
-        )?;
-        let mut json = serde_json::to_string_pretty(&content::claims_json(&claims_by_half))
-            .context("cannot encode claims.json")?;
-        json.push('\n');
-        write("claims.json", json.as_bytes())?;
+        write_report(tmp, &input)?;
         progress.set(jobs.len(), 1.0);
         anyhow::Ok(terminal_summary(&records, &claims_by_half, figures.len()))
     })()
@@ -217,7 +197,7 @@ fn jobs(halves: &[Half], duration_s: Option<f64>) -> anyhow::Result<Vec<Job>> {
 
 /// Runs one job and writes its folder into `dir`: the time series streamed
 /// to `timeseries.csv` as the run goes, Δ̂ against w accumulated alongside.
-fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<Done> {
+fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::Result<FinishedRun> {
     let origin = format!("run {}", job.name);
     let mut sim = Simulation::new(&job.scenario, &[]).map_err(|e| sim_error(e, &origin))?;
     let design = sim.design().clone();
@@ -264,24 +244,7 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
             drop(recorder);
             std::fs::remove_file(&csv_path)
                 .with_context(|| format!("cannot remove {}", csv_path.display()))?;
-            let toml = job
-                .scenario
-                .to_toml_string()
-                .context("cannot encode the scenario")?;
-            std::fs::write(run_dir.join("scenario.toml"), toml)
-                .with_context(|| format!("cannot write {}/scenario.toml", job.name))?;
-            let expected = campaign::expected_divergence(&job.name);
-            let mut text = serde_json::to_string_pretty(&serde_json::json!({
-                "run": job.name,
-                "diverged": true,
-                "t_s": t_s,
-                "reason": reason,
-                "expected": expected.is_some(),
-                "expected_because": expected,
-            }))?;
-            text.push('\n');
-            std::fs::write(run_dir.join("outcome.json"), text)
-                .with_context(|| format!("cannot write {}/outcome.json", job.name))?;
+            write_diverged_run(&run_dir, &job.name, &job.scenario, t_s, &reason)?;
             (Outcome::Diverged { t_s, reason }, None)
         }
         Err(SimError::Recording { source, .. }) => {
@@ -294,7 +257,7 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
         Err(e) => return Err(sim_error(e, &origin)),
     };
     progress.set(task, 1.0);
-    Ok(Done {
+    Ok(FinishedRun {
         record: RunRecord {
             half: job.half,
             facts: RunFacts {
@@ -308,54 +271,6 @@ fn run_job(job: &Job, dir: &Path, progress: &Progress, task: usize) -> anyhow::R
         },
         figures,
     })
-}
-
-/// Draws and writes `figures/*.{svg,png}` for every paper figure whose run
-/// completed; returns them in the paper's order.
-fn paper_figures(
-    halves: &[Half],
-    done: &[Done],
-    dir: &Path,
-    progress: &Progress,
-    task: usize,
-) -> anyhow::Result<Vec<RenderedFigure>> {
-    let fig_dir = dir.join("figures");
-    std::fs::create_dir(&fig_dir).context("cannot create figures/")?;
-    let wanted: Vec<(Half, PaperFigure)> = halves
-        .iter()
-        .flat_map(|&h| PaperFigure::of(h).into_iter().map(move |f| (h, f)))
-        .collect();
-    let count = AtomicUsize::new(0);
-    let total = wanted.len().max(1) as f64;
-    let rendered: Vec<Option<RenderedFigure>> = wanted
-        .par_iter()
-        .map(|(half, figure)| {
-            let name = figure.run(*half);
-            let Some(run) = done.iter().find(|d| d.record.facts.name == name) else {
-                return Ok(None);
-            };
-            let Some(samples) = run.figures.as_ref().filter(|f| !f.is_empty()) else {
-                return Ok(None);
-            };
-            let drawn = figure.build(*half, samples, run.record.facts.scenario.disturbance.entry);
-            let svg = render_svg(&drawn)?;
-            let png = render_png(&drawn)?;
-            let stem = figure.stem(*half);
-            for (ext, bytes) in [("svg", svg.as_bytes()), ("png", png.as_slice())] {
-                let path = fig_dir.join(format!("{stem}.{ext}"));
-                write_atomic(&path, bytes)
-                    .with_context(|| format!("cannot write {}", path.display()))?;
-            }
-            let n = count.fetch_add(1, Ordering::Relaxed) + 1;
-            progress.set(task, 0.9 * n as f64 / total);
-            Ok(Some(RenderedFigure {
-                half: *half,
-                figure: figure.clone(),
-                svg,
-            }))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    Ok(rendered.into_iter().flatten().collect())
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! | [`manifest`] | `DIR/.hexadob-manifest.json`: which files hexadob wrote, with their stamps |
 //! | [`staging`] | the staging folders' names and the removal of those interrupted runs left |
 //! | [`signals`] | what a signal removes of the unfinished output (the command installs the handling) |
+//! | [`reproduce_files`] | the files of `reproduce`: the paper's figures, the report, `claims.json`, a diverged run's folder |
 //! | [`atomic`] | one file written atomically (temporary sibling, then rename) |
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
@@ -20,6 +21,7 @@ pub mod figure_files;
 pub mod input;
 pub mod manifest;
 mod out_dir;
+pub mod reproduce_files;
 pub mod run_files;
 pub mod signals;
 pub mod staging;
