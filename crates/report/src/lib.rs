@@ -9,8 +9,10 @@
 //! | [`run_figures`] | the figures of one run (attitude, errors, inputs, disturbance, rotors) |
 //! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
 //! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
+//! | [`airframe_summary`] | what `hexadob airframe` prints: a PX4 geometry's effectiveness matrix and `[airframe]` section |
 //! | [`campaign`] | the report of a Monte Carlo campaign: failures, quantiles, CDFs, the worst runs with their replay scenarios |
 //! | [`folder`] | the file layer: output folders written atomically with their manifest, capped input reads |
+//! | [`care_summary`] | what `hexadob lqr` prints: S, K, closed-loop poles, residual and iterations of a CARE solution |
 //! | [`design_summary`] | what `hexadob design` prints: K, poles, CARE residual, δ_G |
 //!
 //! The writers and builders return text, documents and figures; nothing here
@@ -18,7 +20,9 @@
 //! writes into, and the input files it reads.
 #![forbid(unsafe_code)]
 
+pub mod airframe_summary;
 pub mod campaign;
+pub mod care_summary;
 pub mod design_summary;
 pub mod document;
 pub mod folder;

@@ -13,13 +13,11 @@ use crate::exit::bad_input;
 use crate::stdout::print;
 use clap::Args;
 use hexadob_design::care_file::CareProblem;
-use hexadob_design::riccati::{solve_care, CareSettings, CareSolution};
+use hexadob_design::riccati::{solve_care, CareSettings};
 use hexadob_design::DesignError;
+use hexadob_report::care_summary;
 use hexadob_report::folder::input::{read_text_capped, SYSTEM_JSON_MAX_BYTES};
 use hexadob_sim::toml_input::{shorten, MAX_QUOTE_BYTES};
-use nalgebra::DMatrix;
-use serde_json::json;
-use std::fmt::Write as _;
 
 /// Arguments of `hexadob lqr`.
 #[derive(Debug, Args)]
@@ -30,47 +28,6 @@ pub struct LqrArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
-}
-
-fn table(name: &str, m: &DMatrix<f64>, out: &mut String) {
-    let _ = writeln!(out, "{name} ({}×{}):", m.nrows(), m.ncols());
-    for i in 0..m.nrows() {
-        let line: Vec<String> = (0..m.ncols())
-            .map(|j| format!("{:>13.6e}", m[(i, j)]))
-            .collect();
-        let _ = writeln!(out, "  {}", line.join(" "));
-    }
-}
-
-fn render_table(sol: &CareSolution) -> String {
-    let mut out = String::new();
-    table(
-        "S, stabilising solution of A'S + SA - SBR^-1B'S + Q = 0",
-        &sol.s,
-        &mut out,
-    );
-    table("K = R^-1 B'S (u = -Kx)", &sol.k, &mut out);
-    let _ = writeln!(out, "closed-loop poles (eigenvalues of A - BK):");
-    for p in &sol.closed_loop_poles {
-        let _ = writeln!(out, "  {:>13.6e} {:+.6e}i", p.re, p.im);
-    }
-    let d = &sol.diagnostics;
-    let _ = writeln!(out, "relative residual: {:.3e}", d.relative_residual);
-    let _ = writeln!(
-        out,
-        "iterations: {} ({} sign-function, {} Newton-Kleinman; refinement {:?})",
-        d.iterations, d.sign_iterations, d.newton_iterations, d.refinement
-    );
-    for note in &d.notes {
-        let _ = writeln!(out, "note: {note}");
-    }
-    out
 }
 
 /// Runs `hexadob lqr`.
@@ -91,21 +48,9 @@ pub fn run(args: &LqrArgs) -> anyhow::Result<()> {
         _ => bad_input(format!("{path}: {e}")),
     })?;
     if args.json {
-        let d = &sol.diagnostics;
-        let poles: Vec<[f64; 2]> = sol.closed_loop_poles.iter().map(|p| [p.re, p.im]).collect();
-        let out = json!({
-            "s": rows(&sol.s),
-            "k": rows(&sol.k),
-            "closed_loop_poles": poles,
-            "relative_residual": d.relative_residual,
-            "iterations": d.iterations,
-            "sign_iterations": d.sign_iterations,
-            "newton_iterations": d.newton_iterations,
-            "refinement": format!("{:?}", d.refinement),
-            "notes": d.notes,
-        });
+        let out = care_summary::json(&sol);
         print(&format!("{}\n", serde_json::to_string_pretty(&out)?))
     } else {
-        print(&render_table(&sol))
+        print(&care_summary::text(&sol))
     }
 }
