@@ -1,7 +1,9 @@
-//! The `hexadob` command. A thin binary: arguments, dispatch, atomic output
-//! folders and progress live here; control and simulation logic lives in the
-//! libraries, what the reports and figures say in `hexadob-report`, and
-//! figures are drawn by `hexadob-plot` (this crate writes the files).
+//! The `hexadob` command. A thin binary: arguments, the scenario source,
+//! dispatch, opening files, signal handling, exit codes and progress live
+//! here; control and simulation logic lives in the libraries, studies and
+//! campaigns in `hexadob-study`, what the reports and figures say in
+//! `hexadob-report`, whose `folder` layer writes the output folders
+//! atomically, and figures are drawn by `hexadob-plot`.
 //!
 //! Exit codes: 0 success, 1 a run that failed (diverged, could not write its
 //! output; or wrote its output but could not print its summary, which the

@@ -70,32 +70,21 @@ mod tests {
     use super::*;
     use hexadob_plot::{Color, LineStyle, Panel, Series};
 
-    /// A figure with a solid and a dashed series and a log panel.
+    /// A one-panel figure of a decaying error (what the plot crate draws is
+    /// its own tests' business; here only the files matter).
     fn sample_figure() -> Figure {
-        let t: Vec<f64> = (0..2000).map(|i| f64::from(i) * 0.005).collect();
-        let roll: Vec<f64> = t.iter().map(|t| 10.0 * (1.0 - (-t).exp())).collect();
-        let reference = vec![10.0; t.len()];
-        let err: Vec<f64> = t.iter().map(|t| 1e-1 * (-2.0 * t).exp() + 1e-7).collect();
+        let t: Vec<f64> = (0..500).map(|i| f64::from(i) * 0.01).collect();
+        let err: Vec<f64> = t.iter().map(|t| (-t).exp()).collect();
         let mut figure = Figure::new(
-            "Attitude <tracking> & errors",
-            2,
+            "Error",
+            1,
             vec![
-                Panel::new("Roll", "time [s]", "roll [deg]")
-                    .with_series(Series::new(
-                        "LQR+DOB",
-                        t.clone(),
-                        roll,
-                        LineStyle::solid(Color::Red),
-                    ))
-                    .with_series(Series::new(
-                        "reference",
-                        t.clone(),
-                        reference,
-                        LineStyle::dashed(Color::Black),
-                    )),
-                Panel::new("Error", "time [s]", "|e| [rad]")
-                    .log_y()
-                    .with_series(Series::new("|e|", t, err, LineStyle::solid(Color::Blue))),
+                Panel::new("Roll error", "time [s]", "e [deg]").with_series(Series::new(
+                    "e",
+                    t,
+                    err,
+                    LineStyle::solid(Color::Blue),
+                )),
             ],
         );
         // Small, so the debug-build tests stay quick.
