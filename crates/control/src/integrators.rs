@@ -172,4 +172,51 @@ mod tests {
         ab.reset();
         assert_eq!(ab.step(&x0, 0.1, f), eu.step(&x0, 0.1, f));
     }
+
+    #[test]
+    fn evaluations_per_step_counts_the_calls_of_f() {
+        for method in [
+            Discretization::Euler,
+            Discretization::RungeKutta4,
+            Discretization::AdamsBashforth2,
+        ] {
+            let mut integ = Integrator::<f64, Vector2<f64>>::new(method);
+            assert_eq!(integ.method(), method);
+            let calls = core::cell::Cell::new(0u32);
+            let f = |s: &Vector2<f64>| {
+                calls.set(calls.get() + 1);
+                Vector2::new(s[1], -s[0])
+            };
+            let mut x = Vector2::new(1.0, 0.0);
+            for _ in 0..3 {
+                x = integ.step(&x, 0.1, f);
+            }
+            assert_eq!(calls.get(), 3 * method.evaluations_per_step(), "{method:?}");
+        }
+    }
+
+    /// Hand-worked, ẋ = −x from x₀ = 1: an Euler step of h₀ = 0.1 gives
+    /// x₁ = 0.9; then h₁ = 0.2, β = h₁/(2h₀) = 1 and
+    /// x₂ = x₁ + h₁·[(1 + β)·(−x₁) − β·(−x₀)] = 0.9 + 0.2·(−1.8 + 1) = 0.74.
+    #[test]
+    fn ab2_variable_step_is_the_hand_worked_value() {
+        let f = |s: &Vector2<f64>| -s;
+        let mut ab = Integrator::new(Discretization::AdamsBashforth2);
+        let x1 = ab.step(&Vector2::new(1.0, 2.0), 0.1, f);
+        assert!((x1 - Vector2::new(0.9, 1.8)).norm() < 1e-15, "{x1}");
+        let x2 = ab.step(&x1, 0.2, f);
+        assert!((x2 - Vector2::new(0.74, 1.48)).norm() < 1e-15, "{x2}");
+    }
+
+    /// A zero-length step leaves no usable history (β = h/(2·0) would be
+    /// infinite): the step after it is an Euler step, finite.
+    #[test]
+    fn ab2_after_a_zero_step_takes_an_euler_step() {
+        let f = |s: &Vector2<f64>| Vector2::new(s[1], -s[0]);
+        let x0 = Vector2::new(1.0, 0.5);
+        let mut ab = Integrator::new(Discretization::AdamsBashforth2);
+        let mut eu = Integrator::new(Discretization::Euler);
+        assert_eq!(ab.step(&x0, 0.0, f), x0);
+        assert_eq!(ab.step(&x0, 0.1, f), eu.step(&x0, 0.1, f));
+    }
 }

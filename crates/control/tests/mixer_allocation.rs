@@ -178,3 +178,165 @@ fn only_the_rotors_that_saturate_are_flagged() {
     assert_eq!(a.saturated_rotors, 0b111_111);
     assert!(close(a.u_t, 6.0e6));
 }
+
+/// Hand-worked: requests exactly at the ends of the feasible range. With no
+/// torque, u_T = 6·ω_max² puts every rotor at ω_max² = 1.6e7 and u_T = 6·ω_min²
+/// at ω_min² = 1e6; with u_φ = 3e6 the ends are 1.2e7 (rotor 2 at 1e6) and 9e7
+/// (rotor 5 at 1.6e7), as in `collective_goes_to_the_nearest_feasible_value`.
+/// A rotor exactly at its limit is within it: no bit, no limited collective.
+#[test]
+fn rotors_exactly_at_their_limits_are_not_saturated() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let roll = Vector3::new(3.0e6, 0.0, 0.0);
+    for (u_t, u, at_limit, limit) in [
+        (6.0 * 1.6e7, Vector3::zeros(), 0, 1.6e7),
+        (6.0 * 1.0e6, Vector3::zeros(), 0, 1.0e6),
+        (1.2e7, roll, 1, 1.0e6),
+        (9.0e7, roll, 4, 1.6e7),
+    ] {
+        let a = mx.allocate(u_t, &u);
+        assert_eq!(
+            a.saturated_rotors, 0,
+            "request {u_t}: {:06b}",
+            a.saturated_rotors
+        );
+        assert!(
+            !a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited,
+            "request {u_t}: {a:?}"
+        );
+        assert!(close(a.omega_sq[at_limit], limit), "request {u_t}: {a:?}");
+        assert!(close(a.u_t, u_t) && (a.u - u).norm() <= 1e-12 * 1.6e7);
+    }
+    // ω_min = 0: the zero request puts every rotor exactly at 0, its limit.
+    let a = mixer_between(0.0, 4000.0).allocate(0.0, &Vector3::zeros());
+    assert_eq!(
+        (a.omega_sq, a.saturated_rotors, a.thrust_limited),
+        ([0.0; 6], 0, false)
+    );
+}
+
+/// A request 10 rad²/s² above full throttle (u_T = 6·ω_max² + 10) is moved
+/// by 10: that is a limited collective, however small against u_T ≈ 1e8 (the
+/// flag's tolerance only absorbs rounding, ~64·ε·(ω_max² + |u_T|) ≈ 2e-6).
+#[test]
+fn a_small_move_of_the_collective_is_reported() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let a = mx.allocate(6.0 * 1.6e7 + 10.0, &Vector3::zeros());
+    assert!(a.thrust_limited, "{a:?}");
+    assert_eq!(a.saturated_rotors, 0b111_111);
+    assert!(close(a.u_t, 6.0 * 1.6e7), "{}", a.u_t);
+    for w in a.omega_sq {
+        assert!(close(w, 1.6e7), "{w}");
+    }
+}
+
+/// At the top end of the feasible range for a pure roll input, u_T = c_max =
+/// 6·(ω_max² − u_φ/3) (rotor 5 carries t = u_φ/3, see above), the request is
+/// feasible: the collective must not be reported as limited although the
+/// interval's end, computed as (ω_max² − t₅)/n₅, and the request differ by
+/// rounding. The same at the bottom end, u_T = 6·(ω_min² + u_φ/3) (rotor 2).
+#[test]
+fn requests_at_the_ends_of_the_interval_are_not_flagged_for_rounding() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let (lo, hi) = (1.0e6, 1.6e7);
+    for k in 1..=200 {
+        let roll = 1.0e6 + 12_345.678 * f64::from(k);
+        let u = Vector3::new(roll, 0.0, 0.0);
+        for u_t in [6.0 * (hi - roll / 3.0), 6.0 * (lo + roll / 3.0)] {
+            let a = mx.allocate(u_t, &u);
+            assert!(!a.thrust_limited, "roll {roll}, request {u_t}: {a:?}");
+            assert!(close(a.u_t, u_t), "roll {roll}: {} vs {u_t}", a.u_t);
+            for w in a.omega_sq {
+                assert!((lo..=hi).contains(&w), "roll {roll}, request {u_t}: {w}");
+            }
+        }
+    }
+}
+
+/// On a lopsided layout (rotor 5 on an arm twice as long) the torque part t
+/// of M⁺ is no longer symmetric between opposite rotors (for eq. 9,
+/// t₄,₅,₆ = −t₁,₂,₃), so the feasible interval's two ends are set by different
+/// rotors. A request below the interval goes to its lower end: the torques
+/// are kept exactly and the lowest rotor sits exactly at ω_min²; above it, the
+/// highest at ω_max². Every rotor stays within its limits.
+#[test]
+fn on_a_lopsided_layout_the_collective_goes_to_the_nearest_end() {
+    let mut g = RotorGeometry::hexarotor_eq9();
+    g.arm_ratio[4] = 2.0;
+    let mx = Mixer::new(
+        &g,
+        MixerLimits {
+            speed_min_rad_s: 1000.0,
+            speed_max_rad_s: 4000.0,
+        },
+    )
+    .unwrap();
+    let (lo, hi) = (1.0e6, 1.6e7);
+    let u = Vector3::new(3.0e6, 1.0e6, 5.0e5);
+    for (u_t, at_lower_end) in [(6.0e6, true), (9.6e7, false)] {
+        let a = mx.allocate(u_t, &u);
+        assert!(
+            a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited,
+            "request {u_t}: {a:?}"
+        );
+        assert!((a.u - u).norm() <= 1e-9 * u.norm(), "request {u_t}: {a:?}");
+        let min_w = a.omega_sq.iter().cloned().fold(f64::MAX, f64::min);
+        let max_w = a.omega_sq.iter().cloned().fold(f64::MIN, f64::max);
+        assert!(lo <= min_w && max_w <= hi, "request {u_t}: {a:?}");
+        let end = if at_lower_end { min_w - lo } else { hi - max_w };
+        assert!(end.abs() <= 1e-9 * hi, "request {u_t}: {a:?}");
+    }
+}
+
+/// Roll and pitch requests beyond the authority (2·(ω_max² − ω_min²) = 3e7 in
+/// roll) are scaled down until they fit: the rotors that bind sit at their
+/// limits, where t + c·n rounds to either side of the bound, and the clamp
+/// keeps every commanded ω² inside [ω_min², ω_max²] exactly, as documented.
+#[test]
+fn hopeless_requests_are_delivered_inside_the_limits_exactly() {
+    let mx = mixer_between(1000.0, 4000.0);
+    let (lo, hi) = (1.0e6, 1.6e7);
+    for k in 0..400 {
+        let size = 3.1e7 + 1.0e5 * f64::from(k);
+        let angle = 0.05 * f64::from(k);
+        let u = Vector3::new(size * angle.cos(), size * angle.sin(), 0.0);
+        for u_t in [0.0, 5.0e7, 1.0e8] {
+            let a = mx.allocate(u_t, &u);
+            assert!(a.roll_pitch_limited, "{u}, {u_t}: {a:?}");
+            for w in a.omega_sq {
+                assert!((lo..=hi).contains(&w), "{u}, {u_t}: {w}");
+            }
+        }
+    }
+}
+
+/// The yaw scale on the lopsided layout of the test above (the collective
+/// direction n of M⁺ is then not the same on every rotor): roll needs most of
+/// the range and yaw asks too much, so yaw gives way by the largest factor
+/// that fits. Roll and pitch are kept exactly, the yaw kept has the sign asked
+/// for, and the largest factor leaves one rotor at ω_max² and one at ω_min².
+#[test]
+fn on_a_lopsided_layout_yaw_gives_way_by_the_largest_factor() {
+    let mut g = RotorGeometry::hexarotor_eq9();
+    g.arm_ratio[4] = 2.0;
+    let mx = Mixer::new(
+        &g,
+        MixerLimits {
+            speed_min_rad_s: 1000.0,
+            speed_max_rad_s: 4000.0,
+        },
+    )
+    .unwrap();
+    let (lo, hi) = (1.0e6, 1.6e7);
+    let u = Vector3::new(2.0e7, 2.0e6, 6.0e7);
+    let a = mx.allocate(6.0 * 2500.0f64.powi(2), &u);
+    assert!(a.yaw_limited && !a.roll_pitch_limited, "{a:?}");
+    assert!((a.u[0] - u[0]).abs() <= 1e-9 * u[0] && (a.u[1] - u[1]).abs() <= 1e-9 * u[0]);
+    assert!(a.u[2] > 0.0 && a.u[2] < u[2], "{a:?}");
+    let min_w = a.omega_sq.iter().cloned().fold(f64::MAX, f64::min);
+    let max_w = a.omega_sq.iter().cloned().fold(f64::MIN, f64::max);
+    assert!(
+        (min_w - lo).abs() <= 1e-9 * hi && (max_w - hi).abs() <= 1e-9 * hi,
+        "{a:?}"
+    );
+}
