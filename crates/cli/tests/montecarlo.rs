@@ -2,50 +2,10 @@
 //! unsharded rows, and clean refusal of bad settings.
 
 use std::path::Path;
-use std::process::Output;
 
 mod common;
 
-use common::{stderr, stdout};
-
-/// The variables a campaign takes its shard from when `--shard` is absent.
-const SHARD_VARS: [&str; 6] = [
-    "SLURM_ARRAY_TASK_ID",
-    "SLURM_ARRAY_TASK_MIN",
-    "SLURM_ARRAY_TASK_MAX",
-    "SLURM_ARRAY_TASK_COUNT",
-    "SLURM_ARRAY_TASK_STEP",
-    "JOB_COMPLETION_INDEX",
-];
-
-/// Runs hexadob in `cwd` with `env` and none of [`SHARD_VARS`] but those in
-/// `env` (so that the tests mean the same inside a Slurm job).
-fn hexadob_env(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_hexadob"));
-    for var in SHARD_VARS {
-        command.env_remove(var);
-    }
-    command
-        .current_dir(cwd)
-        .args(args)
-        .envs(env.iter().copied())
-        .output()
-        .expect("cannot run hexadob")
-}
-
-fn hexadob(cwd: &Path, args: &[&str]) -> Output {
-    hexadob_env(cwd, args, &[])
-}
-
-fn assert_ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stdout:\n{}\nstderr:\n{}",
-        stdout(out),
-        stderr(out)
-    );
-}
+use common::{assert_ok, hexadob, hexadob_env, stderr, stdout};
 
 /// The dispersed case-3 preset shortened to 1 s, failing on an ultimate bound
 /// above 0.003 deg so that some runs fail and some do not.

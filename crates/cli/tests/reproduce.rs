@@ -9,11 +9,10 @@ use hexadob_sim::scenario::{ActuatorModel, ReferenceKind};
 use hexadob_sim::{Entry, Metrics, Scenario, Simulation};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 mod common;
 
-use common::hexadob_env;
+use common::{assert_code, hexadob_env};
 
 // The documented criteria (report "Criteria of the claims"; claims.json
 // "criteria"), from the crate that owns them; the verdicts are recomputed
@@ -40,16 +39,6 @@ const AXIS_KEYS: [&str; 6] = [
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn assert_code(out: &Output, code: i32) {
-    assert_eq!(
-        out.status.code(),
-        Some(code),
-        "stdout:\n{}\nstderr:\n{}",
-        text(&out.stdout),
-        text(&out.stderr)
-    );
 }
 
 /// One run's files, read back.

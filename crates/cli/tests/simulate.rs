@@ -4,21 +4,10 @@
 use hexadob_sim::run::{ROTOR_COLUMNS, TIMESERIES_COLUMNS};
 use hexadob_sim::Scenario;
 use std::path::Path;
-use std::process::Output;
 
 mod common;
 
-use common::{hexadob, stderr, stdout};
-
-fn assert_ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "stdout:\n{}\nstderr:\n{}",
-        stdout(out),
-        stderr(out)
-    );
-}
+use common::{assert_ok, hexadob, stderr, stdout};
 
 /// A preset's text with its run shortened to `duration_s` (settle at half).
 fn shortened_preset(cwd: &Path, name: &str, duration_s: f64) -> String {

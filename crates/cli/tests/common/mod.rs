@@ -10,9 +10,25 @@ pub fn hexadob(cwd: &Path, args: &[&str]) -> Output {
     hexadob_env(cwd, args, &[])
 }
 
-/// Runs the `hexadob` binary in `cwd` with `args` and the extra environment variables `env`.
+/// The variables a campaign takes its shard from when `--shard` is absent.
+pub const SHARD_VARS: [&str; 6] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_STEP",
+    "JOB_COMPLETION_INDEX",
+];
+
+/// Runs the `hexadob` binary in `cwd` with `args` and the extra environment
+/// variables `env`, and none of [`SHARD_VARS`] but those in `env` (so that
+/// the tests mean the same inside a Slurm or Kubernetes job).
 pub fn hexadob_env(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexadob"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_hexadob"));
+    for var in SHARD_VARS {
+        command.env_remove(var);
+    }
+    command
         .current_dir(cwd)
         .args(args)
         .envs(env.iter().copied())
@@ -28,4 +44,20 @@ pub fn stdout(out: &Output) -> String {
 /// Standard error as text (invalid UTF-8 replaced).
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Asserts that the run exited with `code`, showing its output otherwise.
+pub fn assert_code(out: &Output, code: i32) {
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "stdout:\n{}\nstderr:\n{}",
+        stdout(out),
+        stderr(out)
+    );
+}
+
+/// Asserts that the run succeeded (exit 0), showing its output otherwise.
+pub fn assert_ok(out: &Output) {
+    assert_code(out, 0);
 }
