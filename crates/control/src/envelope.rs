@@ -219,8 +219,16 @@ mod tests {
     fn bad_settings_name_their_field() {
         let ok = InputEnvelope::at_rate_hz(400.0_f32);
         type Edit = fn(&mut InputEnvelope<f32>);
-        let cases: [(Edit, &str); 6] = [
+        // Zero is not positive: a zero angle or rate limit would reject every
+        // sample, a zero dt_min_ratio would accept a step of zero length.
+        let cases: [(Edit, &str); 9] = [
             (|s| s.rate_hz = 0.0, "envelope.rate_hz"),
+            (|s| s.dt_min_ratio = 0.0, "envelope.dt_min_ratio"),
+            (|s| s.max_abs_angle_rad = 0.0, "envelope.max_abs_angle_rad"),
+            (
+                |s| s.max_abs_rate_rad_s = 0.0,
+                "envelope.max_abs_rate_rad_s",
+            ),
             (|s| s.dt_min_ratio = 1.5, "envelope.dt_min_ratio"),
             (|s| s.dt_max_ratio = 0.5, "envelope.dt_max_ratio"),
             (|s| s.rate_hz = 1e-38, "envelope.rate_hz"),
