@@ -1,17 +1,42 @@
-//! Legend placement: the corner of the plotting area that the drawn lines
-//! cross least.
+//! Legend placement: the corner of the plotting area that no drawn line
+//! crosses, or, when every corner has data in it, outside the plotting area
+//! (to its right), so a legend never hides data.
 
 use crate::decimate::Point;
 use plotters::chart::SeriesLabelPosition;
 
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum LegendSpot {
+    /// In this corner of the plotting area, which no drawn line crosses.
+    Inside(SeriesLabelPosition),
+    /// Right of the plotting area, top-aligned with it.
+    Outside,
+}
+
+/// Where a legend box of `size` goes for lines `series` drawn in the
+/// plotting area `area`: the emptiest corner if no line piece crosses it,
+/// otherwise outside.
+pub(crate) fn place_legend(
+    area: ((i32, i32), (i32, i32)),
+    size: (i32, i32),
+    series: &[Vec<Vec<Point>>],
+) -> LegendSpot {
+    match pick_legend_corner(area, size, series) {
+        (0, corner) => LegendSpot::Inside(corner),
+        _ => LegendSpot::Outside,
+    }
+}
+
 /// The corner for a legend box of `size` inside the plotting area `area`
 /// (top-left pixel, width and height) that the fewest drawn line pieces
-/// cross; ties go to upper right, upper left, lower right, lower left.
+/// cross, and how many cross it; ties go to upper right, upper left, lower
+/// right, lower left.
 pub(crate) fn pick_legend_corner(
     area: ((i32, i32), (i32, i32)),
     size: (i32, i32),
     series: &[Vec<Vec<Point>>],
-) -> SeriesLabelPosition {
+) -> (usize, SeriesLabelPosition) {
     // plotters keeps the legend 5 px from the plotting area's edges.
     let ((ax, ay), (aw, ah)) = area;
     let (w, h) = size;
@@ -37,7 +62,10 @@ pub(crate) fn pick_legend_corner(
             best = (hits, pos);
         }
     }
-    best.1
+    if best.0 == usize::MAX {
+        best.0 = 0;
+    }
+    best
 }
 
 /// How many pieces of a polyline (its segments, or its only point) touch
@@ -103,17 +131,40 @@ mod tests {
         let series = vec![vec![vec![p(200, 0), p(400, 100)]]];
         assert_eq!(
             pick_legend_corner(area, (100, 50), &series),
-            SeriesLabelPosition::UpperLeft
+            (0, SeriesLabelPosition::UpperLeft)
+        );
+        assert_eq!(
+            place_legend(area, (100, 50), &series),
+            LegendSpot::Inside(SeriesLabelPosition::UpperLeft)
         );
         // A line across the whole top.
         let series = vec![vec![vec![p(0, 20), p(400, 20)]]];
         assert_eq!(
             pick_legend_corner(area, (100, 50), &series),
-            SeriesLabelPosition::LowerRight
+            (0, SeriesLabelPosition::LowerRight)
         );
         assert_eq!(
             pick_legend_corner(area, (100, 50), &[]),
-            SeriesLabelPosition::UpperRight
+            (0, SeriesLabelPosition::UpperRight)
         );
+    }
+
+    #[test]
+    fn legend_leaves_the_plot_when_every_corner_has_data() {
+        let p = |x: i32, y: i32| Point {
+            x: 0.0,
+            y: 0.0,
+            px: (x, y),
+        };
+        let area = ((0, 0), (400, 300));
+        // A noise band over the whole height: every corner is crossed.
+        let band: Vec<Point> = (0..=400)
+            .step_by(4)
+            .map(|x| p(x, if x % 8 == 0 { 2 } else { 298 }))
+            .collect();
+        let series = vec![vec![band]];
+        let (hits, _) = pick_legend_corner(area, (100, 50), &series);
+        assert!(hits > 0);
+        assert_eq!(place_legend(area, (100, 50), &series), LegendSpot::Outside);
     }
 }

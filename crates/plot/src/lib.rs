@@ -20,7 +20,8 @@
 //!   costs about as much as the plot is wide. A point with no drawable
 //!   neighbour is drawn as a dot.
 //! - Panels in one column share their y label width, so their plots line up.
-//! - The legend goes to the corner of the panel that the data crosses least.
+//! - The legend goes to a corner of the panel that no line crosses, or, when
+//!   every corner has data in it, outside the plot to its right.
 //! - Text in PNGs is rendered with the embedded DejaVu Sans, so PNGs look the
 //!   same on every machine; SVGs ask for `DejaVu Sans, sans-serif` (the
 //!   layout is measured with DejaVu Sans; a viewer without it substitutes

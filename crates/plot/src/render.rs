@@ -7,7 +7,7 @@ use crate::decimate::{decimate, PixelGrid, Point};
 use crate::error::FigureError;
 use crate::figure::{grid, validate, Figure, Panel};
 use crate::font::{ensure_font, font, text_size};
-use crate::legend::pick_legend_corner;
+use crate::legend::{pick_legend_corner, place_legend, LegendSpot};
 use crate::png_canvas::{encode_png, PngCanvas};
 use crate::ticks::TickFormat;
 use plotters::backend::{DrawingBackend, SVGBackend};
@@ -17,8 +17,11 @@ use plotters::coord::ranged1d::{BoldPoints, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::drawing::{DrawingArea, IntoDrawingArea};
-use plotters::element::{Circle, DashedPathElement, IntoDynElement, MultiLineText, PathElement};
+use plotters::element::{
+    Circle, DashedPathElement, IntoDynElement, MultiLineText, PathElement, Rectangle, Text,
+};
 use plotters::series::{DashedLineSeries, LineSeries};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color as _, RGBColor, ShapeStyle, TextStyle, BLACK, TRANSPARENT, WHITE};
 use std::collections::HashSet;
 
@@ -115,7 +118,7 @@ pub(crate) struct Metrics {
 }
 
 impl Metrics {
-    fn for_cell(cell_w: u32, cell_h: u32) -> Self {
+    pub(crate) fn for_cell(cell_w: u32, cell_h: u32) -> Self {
         let s = (f64::from(cell_w) / 760.0)
             .min(f64::from(cell_h) / 460.0)
             .clamp(0.55, 2.5);
@@ -189,8 +192,91 @@ pub(crate) struct Layout {
     y_area: i32,
     /// Height of the x label area.
     x_area: i32,
-    /// Room right of the plot for the last x tick label.
+    /// Room right of the plot for the last x tick label, and for the
+    /// legend when it goes outside.
     right_margin: i32,
+    /// The legend goes right of the plotting area: every corner of it has
+    /// data in it.
+    pub(crate) legend_outside: bool,
+}
+
+/// Sizes of a panel's legend box.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LegendBox {
+    /// Width and height of the box, px.
+    size: (i32, i32),
+    /// Length of the line sample, px.
+    sample_len: i32,
+    /// Padding inside the box and between sample and text, px.
+    margin: i32,
+    /// Height of one entry, px.
+    line_h: i32,
+}
+
+/// The legend box for the labelled series of `panel`, if any has a label.
+pub(crate) fn legend_box(panel: &Panel, m: &Metrics) -> Result<Option<LegendBox>, String> {
+    let labels: Vec<&str> = panel
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| s.label.as_str())
+        .collect();
+    if labels.is_empty() {
+        return Ok(None);
+    }
+    let legend_font: TextStyle = font(m.legend).into();
+    let margin = (m.legend * 0.6).round() as i32;
+    let sample_len = (m.legend * 1.8).round() as i32;
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &legend_font);
+    for label in &labels {
+        text.push_line(*label);
+    }
+    let (tw, th) = text.estimate_dimension().map_err(|e| e.to_string())?;
+    let n = i32::try_from(labels.len()).unwrap_or(i32::MAX).max(1);
+    Ok(Some(LegendBox {
+        size: (tw + sample_len + 3 * margin, th + 2 * margin),
+        sample_len,
+        margin,
+        line_h: th / n,
+    }))
+}
+
+/// Whether the legend of a panel drawn in the plotting area `area` (top-left
+/// pixel, size) over the axis ranges `x`, `y` must go outside: its data
+/// crosses every corner a legend box of `size` could take.
+pub(crate) fn legend_needs_outside(
+    panel: &Panel,
+    area: ((i32, i32), (i32, i32)),
+    size: (i32, i32),
+    x: (f64, f64),
+    y: (f64, f64),
+) -> bool {
+    let ((ax, ay), (aw, ah)) = area;
+    if aw <= 0 || ah <= 0 {
+        return false;
+    }
+    let y_log = panel.y_log;
+    let scale_y = |v: f64| if y_log { v.log10() } else { v };
+    let (y0, y1) = (scale_y(y.0), scale_y(y.1));
+    let to_px = |xv: f64, yv: f64| {
+        let fx = (xv - x.0) / (x.1 - x.0);
+        let fy = (y1 - scale_y(yv)) / (y1 - y0);
+        (
+            ax + (fx * f64::from(aw)).round() as i32,
+            ay + (fy * f64::from(ah)).round() as i32,
+        )
+    };
+    let grid = PixelGrid {
+        drawable: |xv: f64, yv: f64| drawable(xv, yv, y_log),
+        column: |xv: f64| i64::from(to_px(xv, y.1).0),
+        to_px,
+    };
+    let drawn: Vec<Vec<Vec<Point>>> = panel
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, &grid))
+        .collect();
+    matches!(place_legend(area, size, &drawn), LegendSpot::Outside)
 }
 
 pub(crate) fn layout_panel(
@@ -228,6 +314,34 @@ pub(crate) fn layout_panel(
     let tick_h = text_size(&tick_font, "0.9")?.1;
     let label_h = text_size(&font(m.label), "Ag")?.1;
     let gap = m.margin / 2 + 2;
+    let y_area = y_tick_w + m.tick_len + label_h + 3 * gap;
+    let x_area = tick_h + m.tick_len + label_h + 3 * gap;
+    let mut right_margin = m.margin.max(x_tick_w / 2 + 4);
+    let mut legend_outside = false;
+    if let Some(legend) = legend_box(panel, m)? {
+        // The plotting area as the chart builder will lay it out.
+        let caption_h = if panel.title.is_empty() {
+            0
+        } else {
+            let h = text_size(&font(m.caption), &panel.title)?.1;
+            h + 2 * (h / 2).min(5)
+        };
+        let (w, h) = (
+            i32::try_from(cell_w).unwrap_or(i32::MAX),
+            i32::try_from(cell_h).unwrap_or(i32::MAX),
+        );
+        let area = (
+            (m.margin + y_area, m.margin + caption_h),
+            (
+                w - m.margin - y_area - right_margin,
+                h - 2 * m.margin - caption_h - x_area,
+            ),
+        );
+        if legend_needs_outside(panel, area, legend.size, x, y) {
+            legend_outside = true;
+            right_margin = right_margin.max(legend.size.0 + 2 * m.margin);
+        }
+    }
     Ok(Layout {
         x,
         y,
@@ -235,9 +349,10 @@ pub(crate) fn layout_panel(
         n_y,
         x_format,
         y_format,
-        y_area: y_tick_w + m.tick_len + label_h + 3 * gap,
-        x_area: tick_h + m.tick_len + label_h + 3 * gap,
-        right_margin: m.margin.max(x_tick_w / 2 + 4),
+        y_area,
+        x_area,
+        right_margin,
+        legend_outside,
     })
 }
 
@@ -329,6 +444,8 @@ where
         .collect();
 
     let legend_len = (m.legend * 1.8).round() as i32;
+    // Legend entries, drawn by hand when the legend goes outside.
+    let mut entries: Vec<(&str, ShapeStyle, bool)> = Vec::new();
     for (series, segments) in panel.series.iter().zip(&decimated) {
         let width = series.style.width.clamp(1, 12);
         let (dash, gap) = dash_pattern(width);
@@ -344,6 +461,12 @@ where
             stroke_width: width,
         };
         let mut legend = (!series.label.is_empty()).then_some(series.label.as_str());
+        if let Some(label) = legend {
+            entries.push((label, style, dashed_here));
+        }
+        if layout.legend_outside {
+            legend = None;
+        }
         let (lines, singles): (Vec<&Vec<Point>>, Vec<&Vec<Point>>) =
             segments.iter().partition(|segment| segment.len() > 1);
         for segment in lines {
@@ -398,41 +521,80 @@ where
         }
     }
 
-    let labels: Vec<&str> = panel
-        .series
-        .iter()
-        .filter(|s| !s.label.is_empty())
-        .map(|s| s.label.as_str())
-        .collect();
-    if labels.is_empty() {
+    let Some(legend) = legend_box(panel, m)? else {
         return Ok(());
-    }
-    let legend_font: TextStyle = font(m.legend).into();
-    let legend_margin = (m.legend * 0.6).round() as i32;
-    let legend_area = legend_len + legend_margin;
-    let mut text = MultiLineText::<_, &str>::new((0, 0), &legend_font);
-    for label in &labels {
-        text.push_line(*label);
-    }
-    let (tw, th) = text.estimate_dimension().map_err(|e| e.to_string())?;
+    };
     let area = chart.plotting_area();
     let base = area.get_base_pixel();
     let (aw, ah) = area.dim_in_pixel();
-    let corner = pick_legend_corner(
-        (base, (aw as i32, ah as i32)),
-        (tw + legend_area + 2 * legend_margin, th + 2 * legend_margin),
-        &decimated,
-    );
+    let legend_font: TextStyle = font(m.legend).into();
+    if layout.legend_outside {
+        let cell_base = cell.get_base_pixel();
+        let x0 = base.0 - cell_base.0 + aw as i32 + m.margin;
+        let y0 = base.1 - cell_base.1;
+        return draw_outside_legend(cell, (x0, y0), &legend, &entries, &legend_font);
+    }
+    let (_, corner) = pick_legend_corner((base, (aw as i32, ah as i32)), legend.size, &decimated);
     chart
         .configure_series_labels()
         .position(corner)
-        .margin(legend_margin)
-        .legend_area_size(legend_area)
+        .margin(legend.margin)
+        .legend_area_size(legend.sample_len + legend.margin)
         .label_font(legend_font)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.3))
         .draw()
         .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Draws a legend box with its top-left corner at `(x0, y0)` of `cell`
+/// (right of the plotting area): one line sample and label per entry.
+pub(crate) fn draw_outside_legend<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    (x0, y0): (i32, i32),
+    legend: &LegendBox,
+    entries: &[(&str, ShapeStyle, bool)],
+    legend_font: &TextStyle<'_>,
+) -> Result<(), String> {
+    let (w, h) = legend.size;
+    let err = |e: plotters::drawing::DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    cell.draw(&Rectangle::new(
+        [(x0, y0), (x0 + w, y0 + h)],
+        WHITE.mix(0.85).filled(),
+    ))
+    .map_err(err)?;
+    cell.draw(&Rectangle::new(
+        [(x0, y0), (x0 + w, y0 + h)],
+        BLACK.mix(0.3),
+    ))
+    .map_err(err)?;
+    let text_style = legend_font.pos(Pos::new(HPos::Left, VPos::Center));
+    for (i, (label, style, dashed)) in entries.iter().enumerate() {
+        let row = i32::try_from(i).unwrap_or(i32::MAX);
+        let y = y0 + legend.margin + legend.line_h * row + legend.line_h / 2;
+        let xs = x0 + legend.margin;
+        let xe = xs + legend.sample_len;
+        if *dashed {
+            let (dash, gap) = dash_pattern(style.stroke_width);
+            cell.draw(&DashedPathElement::new(
+                vec![(xs, y), (xe, y)],
+                dash,
+                gap,
+                *style,
+            ))
+            .map_err(err)?;
+        } else {
+            cell.draw(&PathElement::new(vec![(xs, y), (xe, y)], *style))
+                .map_err(err)?;
+        }
+        cell.draw(&Text::new(
+            *label,
+            (xe + legend.margin, y),
+            text_style.clone(),
+        ))
+        .map_err(err)?;
+    }
     Ok(())
 }
 

@@ -361,3 +361,62 @@ fn large_figure_svg_stays_small() {
     let svg = render_svg(&figure).unwrap();
     assert!(svg.len() < 1_000_000, "SVG is {} bytes", svg.len());
 }
+
+#[test]
+fn legend_goes_outside_a_noise_band_and_stays_inside_a_clean_line() {
+    use crate::render::{layout_panel, Metrics};
+    let t: Vec<f64> = (0..3000).map(|i| f64::from(i) * 0.01).collect();
+    // A band that fills the plot from top to bottom at every x.
+    let noise: Vec<f64> = (0..3000)
+        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let noisy = Panel::new("noisy", "time [s]", "u [1]").with_series(Series::new(
+        "raw",
+        t.clone(),
+        noise,
+        LineStyle::solid(Color::Blue),
+    ));
+    let clean: Vec<f64> = t.iter().map(|t| (-t).exp()).collect();
+    let decaying = Panel::new("clean", "time [s]", "e [1]").with_series(Series::new(
+        "error",
+        t.clone(),
+        clean,
+        LineStyle::solid(Color::Blue),
+    ));
+    crate::font::ensure_font().unwrap();
+    let m = Metrics::for_cell(800, 420);
+    assert!(layout_panel(&noisy, (800, 420), &m).unwrap().legend_outside);
+    assert!(
+        !layout_panel(&decaying, (800, 420), &m)
+            .unwrap()
+            .legend_outside
+    );
+    // Outside, the legend text sits right of every data point's pixel.
+    let mut figure = Figure::new("", 1, vec![noisy]);
+    (figure.width_px, figure.height_px) = (800, 420);
+    let svg = render_svg(&figure).unwrap();
+    let at = svg.find(">\nraw\n<").expect("legend text drawn");
+    let tag_start = svg[..at].rfind("<text").unwrap();
+    let tag = &svg[tag_start..at];
+    let x: f64 = tag
+        .split("x=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no x in {tag}"));
+    let rightmost_line_x = svg
+        .match_indices("<polyline")
+        .filter_map(|(i, _)| {
+            let rest = &svg[i..];
+            let pts = rest.split("points=\"").nth(1)?.split('"').next()?;
+            pts.split_whitespace()
+                .filter_map(|p| p.split(',').next()?.parse::<f64>().ok())
+                .reduce(f64::max)
+        })
+        .fold(0.0, f64::max);
+    assert!(rightmost_line_x > 0.0);
+    assert!(
+        x > rightmost_line_x,
+        "legend text at x = {x}, data up to {rightmost_line_x}"
+    );
+}
