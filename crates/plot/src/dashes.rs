@@ -59,10 +59,11 @@ mod tests {
     #[test]
     fn svg_dash_markers_are_unique_and_distinct_from_real_colours() {
         let mut seen = Vec::new();
-        for c in Color::ALL {
+        let every: Vec<Color> = Color::ALL.iter().chain(&Color::LIGHT).copied().collect();
+        for &c in &every {
             for w in 1..=12 {
                 let m = svg_dash_marker(c, w);
-                assert!(!Color::ALL.iter().any(|c| c.rgb() == m), "{m:?}");
+                assert!(!every.iter().any(|c| c.rgb() == m), "{m:?}");
                 assert!(m != (255, 255, 255) && m != (0, 0, 0));
                 assert!(!seen.contains(&m), "{m:?} repeats");
                 seen.push(m);

@@ -27,6 +27,12 @@ pub enum Color {
     Purple,
     /// `#7F7F7F`.
     Gray,
+    /// `#AEC7E8`, a light blue for a faint raw trace under its smoothed one.
+    LightBlue,
+    /// `#FF9896`, a light red.
+    LightRed,
+    /// `#C7C7C7`, a light grey.
+    LightGray,
 }
 
 impl Color {
@@ -40,6 +46,10 @@ impl Color {
         Color::Gray,
         Color::Black,
     ];
+
+    /// The light colours, for faint traces behind the ones that matter (not
+    /// handed out by [`Color::cycle`]).
+    pub const LIGHT: [Color; 3] = [Color::LightBlue, Color::LightRed, Color::LightGray];
 
     /// The `index`-th colour of [`Color::ALL`], wrapping around: for series
     /// whose colour carries no meaning of its own.
@@ -57,6 +67,9 @@ impl Color {
             Color::Orange => (0xFF, 0x7F, 0x0E),
             Color::Purple => (0x94, 0x67, 0xBD),
             Color::Gray => (0x7F, 0x7F, 0x7F),
+            Color::LightBlue => (0xAE, 0xC7, 0xE8),
+            Color::LightRed => (0xFF, 0x98, 0x96),
+            Color::LightGray => (0xC7, 0xC7, 0xC7),
         }
     }
 }
@@ -142,6 +155,10 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Logarithmic y axis (for |error| plots); points with y ≤ 0 are skipped.
     pub y_log: bool,
+    /// An x interval `(from, to)` shaded light grey behind the data (a
+    /// window the caption explains, e.g. where an ultimate bound is taken);
+    /// clipped to the x axis, and not drawn if empty there.
+    pub shade_x: Option<(f64, f64)>,
 }
 
 impl Panel {
@@ -157,12 +174,19 @@ impl Panel {
             y_label: y_label.into(),
             series: Vec::new(),
             y_log: false,
+            shade_x: None,
         }
     }
 
     /// The panel with one more series.
     pub fn with_series(mut self, series: Series) -> Self {
         self.series.push(series);
+        self
+    }
+
+    /// The panel with the x interval `from..to` shaded.
+    pub fn shaded_x(mut self, from: f64, to: f64) -> Self {
+        self.shade_x = Some((from, to));
         self
     }
 

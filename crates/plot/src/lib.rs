@@ -26,6 +26,7 @@
 //!   same on every machine; SVGs ask for `DejaVu Sans, sans-serif` (the
 //!   layout is measured with DejaVu Sans; a viewer without it substitutes
 //!   its own sans-serif, usually a little narrower).
+//! - A panel may shade an x interval light grey behind its data ([`Panel::shade_x`]).
 //! - Dashed lines are `stroke-dasharray` polylines in SVG and drawn dash by
 //!   dash in PNG.
 

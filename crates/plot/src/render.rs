@@ -426,6 +426,19 @@ where
         .draw()
         .map_err(|e| e.to_string())?;
 
+    if let Some((from, to)) = panel.shade_x {
+        let (lo, hi) = (from.max(layout.x.0), to.min(layout.x.1));
+        if lo < hi {
+            let (y_lo, y_hi) = layout.y;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(lo, y_lo), (hi, y_hi)],
+                    BLACK.mix(0.07).filled(),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+
     // Decimate in pixel space before drawing.
     // Columns must be exactly the ones plotters draws in: buckets that
     // straddle two drawn columns turn clean vertical strokes into slanted

@@ -420,3 +420,42 @@ fn legend_goes_outside_a_noise_band_and_stays_inside_a_clean_line() {
         "legend text at x = {x}, data up to {rightmost_line_x}"
     );
 }
+
+#[test]
+fn shaded_interval_is_drawn_behind_the_data_only_where_asked() {
+    let t: Vec<f64> = (0..=100).map(f64::from).collect();
+    let y: Vec<f64> = t.iter().map(|t| t * 0.5).collect();
+    let panel = Panel::new("", "time [s]", "e [deg]").with_series(Series::new(
+        "",
+        t.clone(),
+        y,
+        LineStyle::solid(Color::Blue),
+    ));
+    let mut plain = Figure::new("", 1, vec![panel.clone()]);
+    (plain.width_px, plain.height_px) = (400, 300);
+    let mut shaded = plain.clone();
+    shaded.panels[0] = panel.shaded_x(50.0, 1e9);
+    let svg = render_svg(&shaded).unwrap();
+    assert!(
+        svg.contains("fill-opacity=\"0.07\"") || svg.contains("opacity=\"0.07\""),
+        "{svg:.2000}"
+    );
+    // The shading is light grey where no line is: count such pixels.
+    let (_, _, rgb_plain) = decode_png(&render_png(&plain).unwrap());
+    let (_, _, rgb_shaded) = decode_png(&render_png(&shaded).unwrap());
+    let grey = |rgb: &[u8]| {
+        rgb.chunks(3)
+            .filter(|p| p[0] == p[1] && p[1] == p[2] && (225..=245).contains(&p[0]))
+            .count()
+    };
+    // About half the plot (x ≥ 50 of 0..100) turns grey.
+    assert!(
+        grey(&rgb_shaded) > grey(&rgb_plain) + 10_000,
+        "{} vs {}",
+        grey(&rgb_shaded),
+        grey(&rgb_plain)
+    );
+    // An interval outside the x axis draws nothing.
+    shaded.panels[0].shade_x = Some((200.0, 300.0));
+    assert_eq!(render_png(&shaded).unwrap(), render_png(&plain).unwrap());
+}
