@@ -180,7 +180,7 @@ pub fn write_run_files(
                 .as_bytes(),
         )?,
     ];
-    for (stem, figure) in run_figures(figures, rotors_modelled, title, scenario.disturbance.entry) {
+    for (stem, figure) in run_figures(figures, rotors_modelled, title, scenario) {
         written.extend(write_figure(&figure, &dir.join(stem))?);
     }
     Ok(written)

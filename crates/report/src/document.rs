@@ -41,6 +41,14 @@ pub enum Block {
         /// The SVG document, inlined into the HTML.
         svg: String,
     },
+    /// An image file written next to the report (a run's PNG figure),
+    /// shown by reference in both writers.
+    Image {
+        /// Caption.
+        caption: String,
+        /// Path of the image relative to the report.
+        src: String,
+    },
 }
 
 /// A document: a sequence of blocks.
@@ -78,6 +86,14 @@ impl Document {
     /// Appends preformatted text.
     pub fn code(&mut self, text: impl Into<String>) {
         self.blocks.push(Block::Code(text.into()));
+    }
+
+    /// Appends an image shown by reference (`src` relative to the report).
+    pub fn image(&mut self, caption: impl Into<String>, src: impl Into<String>) {
+        self.blocks.push(Block::Image {
+            caption: caption.into(),
+            src: src.into(),
+        });
     }
 
     /// Appends a figure.

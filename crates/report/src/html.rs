@@ -17,7 +17,8 @@ td.not-evaluated { background: #fff3cd; }
 code, pre { font-family: 'DejaVu Sans Mono', Menlo, monospace; font-size: .9em; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; }
 figure { margin: 1.5em 0; }
-figure svg { max-width: 100%; height: auto; border: 1px solid #eee; }
+figure svg, figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+table { display: block; max-width: 100%; overflow-x: auto; }
 figcaption { font-style: italic; margin-top: .3em; }
 nav ul { columns: 2; }
 ";
@@ -38,16 +39,40 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-/// Inline text as HTML.
+/// Plain text as HTML: escaped, and the superscripts of the report's
+/// notation (`V^N`, `m^N`, `V^Δ`: a caret and the letters or digits after
+/// it) as `<sup>`.
+fn text_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '^' && chars.peek().is_some_and(|n| n.is_alphanumeric()) {
+            let mut sup = String::new();
+            while let Some(&n) = chars.peek() {
+                if !n.is_alphanumeric() {
+                    break;
+                }
+                sup.push(n);
+                chars.next();
+            }
+            out.push_str(&format!("<sup>{}</sup>", escape(&sup)));
+        } else {
+            out.push_str(&escape(c.encode_utf8(&mut [0u8; 4])));
+        }
+    }
+    out
+}
+
+/// Inline text as HTML (link texts may hold code and strong marks).
 fn inline(text: &str) -> String {
     inlines(text)
         .into_iter()
         .map(|piece| match piece {
-            Inline::Text(t) => escape(t),
+            Inline::Text(t) => text_html(t),
             Inline::Code(t) => format!("<code>{}</code>", escape(t)),
-            Inline::Strong(t) => format!("<strong>{}</strong>", escape(t)),
+            Inline::Strong(t) => format!("<strong>{}</strong>", text_html(t)),
             Inline::Link { text, target } => {
-                format!("<a href=\"{}\">{}</a>", escape(target), escape(text))
+                format!("<a href=\"{}\">{}</a>", escape(target), inline(text))
             }
         })
         .collect()
@@ -65,6 +90,9 @@ fn inline_svg(svg: &str) -> &str {
 pub fn render(doc: &Document, title: &str) -> String {
     let mut body = String::new();
     let mut toc = String::new();
+    // The contents list goes right after the title (the first level-1
+    // heading), or first when there is none.
+    let mut toc_at = None;
     for block in &doc.blocks {
         match block {
             Block::Heading { level, text, id } => {
@@ -81,6 +109,9 @@ pub fn render(doc: &Document, title: &str) -> String {
                     escape(id),
                     inline(text)
                 ));
+                if l == 1 && toc_at.is_none() {
+                    toc_at = Some(body.len());
+                }
             }
             Block::Paragraph(text) => body.push_str(&format!("<p>{}</p>\n", inline(text))),
             Block::List(items) => {
@@ -112,6 +143,14 @@ pub fn render(doc: &Document, title: &str) -> String {
                 body.push_str("</tbody>\n</table>\n");
             }
             Block::Code(text) => body.push_str(&format!("<pre>{}</pre>\n", escape(text))),
+            Block::Image { caption, src } => {
+                body.push_str(&format!(
+                    "<figure>\n<img src=\"{s}\" alt=\"{}\">\n<figcaption>{} (<a href=\"{s}\">PNG</a>)</figcaption>\n</figure>\n",
+                    escape(&caption.replace('`', "").replace("**", "")),
+                    inline(caption),
+                    s = escape(src),
+                ));
+            }
             Block::Figure { caption, stem, svg } => {
                 body.push_str(&format!(
                     "<figure>\n{}\n<figcaption>{} (<a href=\"{s}.svg\">SVG</a>, <a href=\"{s}.png\">PNG</a>)</figcaption>\n</figure>\n",
@@ -122,11 +161,12 @@ pub fn render(doc: &Document, title: &str) -> String {
             }
         }
     }
+    let nav = format!("<nav><strong>Contents</strong>\n<ul>\n{toc}</ul>\n</nav>\n");
+    body.insert_str(toc_at.unwrap_or(0), &nav);
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n\
-         <nav><strong>Contents</strong>\n<ul>\n{toc}</ul>\n</nav>\n{body}</body>\n</html>\n",
+         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
         escape(title)
     )
 }
@@ -160,5 +200,22 @@ mod tests {
         assert!(
             !html.contains("<script") && !html.contains("http://") && !html.contains("https://")
         );
+    }
+
+    #[test]
+    fn contents_follow_the_title_and_notation_reads_as_in_print() {
+        let mut doc = Document::default();
+        doc.heading(1, "Title", "top");
+        doc.para("V^N and (V^Δ)⁻¹, m^N; a ^ alone");
+        doc.heading(2, "Files", "files");
+        doc.list(vec!["[`run/`](run/metrics.json): files".into()]);
+        doc.image("Rotor speeds of `run`", "run/rotors.png");
+        let html = render(&doc, "t");
+        let (title, nav) = (html.find("<h1").unwrap(), html.find("<nav>").unwrap());
+        assert!(title < nav && nav < html.find("<h2").unwrap());
+        assert!(html.contains("V<sup>N</sup> and (V<sup>Δ</sup>)⁻¹, m<sup>N</sup>; a ^ alone"));
+        assert!(html.contains("<a href=\"run/metrics.json\"><code>run/</code></a>: files"));
+        assert!(!html.contains('`'), "no literal backticks");
+        assert!(html.contains("<figure>\n<img src=\"run/rotors.png\" alt=\"Rotor speeds of run\">"));
     }
 }

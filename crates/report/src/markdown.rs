@@ -48,6 +48,13 @@ pub fn render(doc: &Document) -> String {
                 out.push_str(text.trim_end_matches('\n'));
                 out.push_str("\n```\n\n");
             }
+            Block::Image { caption, src } => {
+                out.push_str(&format!(
+                    "![{}]({src})\n\n*{}*\n\n",
+                    caption.replace(['[', ']'], ""),
+                    caption
+                ));
+            }
             Block::Figure { caption, stem, .. } => {
                 out.push_str(&format!(
                     "![{}]({stem}.svg)\n\n*{}* ([SVG]({stem}.svg), [PNG]({stem}.png))\n\n",

@@ -1,26 +1,93 @@
 //! Paper-style figures of one recorded run: its [`TraceBuffer`] in (every
 //! recorded sample, or min/max-preserving buckets of a long run), [`Figure`]s
 //! out (writing them is the caller's business, with `figure_files::write_figure`).
+//! What the figures draw besides the samples (the ultimate-bound window, the
+//! rotor limits, whether sensor noise calls for smoothing, the units of w)
+//! is the run's [`RunContext`], read from its scenario.
 //!
 //! | function | shows | paper |
 //! |---|---|---|
 //! | [`attitude_figure`] | φ, θ, ψ (solid blue) against the reference (red dashed), deg | Figs. 5, 7, 9, ... |
-//! | [`errors_figure`] | tracking errors η − r, deg | |
+//! | [`errors_figure`] | tracking errors η − r, deg; the window t ≥ `settle_time_s` shaded, bounds dashed | |
 //! | [`inputs_figure`] | u_φ, u_θ, u_ψ (eq. 18), rad²/s² | Figs. 6, 8, ... |
-//! | [`disturbance_figure`] | Δ̂ (solid blue) against w (red dashed) and the true Δ of eq. 26 | Figs. 15, 18 |
-//! | [`rotors_figure`] | the six rotor speeds, rad/s | |
+//! | [`disturbance_figure`] | (a) Δ̂ (blue) and the true Δ of eq. 26 (grey); (b) w on its own axis | Figs. 15, 18 |
+//! | [`rotors_figure`] | the six rotor speeds and ω_min, ω_max, rad/s | |
+//!
+//! With sensor noise, the inputs and Δ̂, Δ are drawn as a trailing moving
+//! average over [`SMOOTHING_S`] (the window of the smoothed Δ̂-against-w
+//! comparison) over a faint trace of the raw samples.
 //!
 //! [`run_figures`] gives the whole set with the file stems `simulate` uses.
 
 use crate::trace_buffer::{Channel, TraceBuffer};
 use hexadob_plot::{Color, Figure, LineStyle, Panel, Series};
-use hexadob_sim::Entry;
+use hexadob_sim::scenario::ActuatorModel;
+use hexadob_sim::{Entry, Scenario};
+pub use hexadob_study::claims::SMOOTHING_S;
 
 /// Symbol and name of each axis, in the order φ, θ, ψ.
 const AXES: [(&str, &str); 3] = [("φ", "roll"), ("θ", "pitch"), ("ψ", "yaw")];
 
 /// The x axis label of every panel.
 const TIME_LABEL: &str = "time [s]";
+
+/// What a run's figures draw besides its samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunContext {
+    /// Where w enters: at the input (units of u, rad²/s²) or as a torque (N·m).
+    pub entry: Entry,
+    /// The run has an external disturbance w (its own panels in the
+    /// disturbance figure).
+    pub has_w: bool,
+    /// The sensors are noisy: inputs and disturbances are smoothed over
+    /// [`SMOOTHING_S`], drawn over a faint raw trace.
+    pub noisy: bool,
+    /// Start of the ultimate-bound window, s (shaded on the error plots).
+    pub settle_time_s: f64,
+    /// ω_min and ω_max, rad/s, when the rotors are modelled.
+    pub rotor_limits_rad_s: Option<(f64, f64)>,
+    /// Bounds drawn as ±lines on the error plots (the paper's, Case 3), deg.
+    pub error_bounds_deg: Option<[f64; 3]>,
+}
+
+impl RunContext {
+    /// The context of a run of `scenario` (no error bounds).
+    pub fn of(scenario: &Scenario) -> Self {
+        let sensors = &scenario.sensors;
+        let noisy = sensors
+            .gyro_noise_std_rad_s
+            .iter()
+            .chain(&sensors.attitude_noise_std_rad)
+            .any(|&v| v > 0.0);
+        let a = &scenario.actuators;
+        RunContext {
+            entry: scenario.disturbance.entry,
+            has_w: hexadob_study::vs_w::has_external_disturbance(scenario),
+            noisy,
+            settle_time_s: scenario.simulation.settle_time_s(),
+            rotor_limits_rad_s: (a.model == ActuatorModel::Rotors)
+                .then_some((a.speed_min_rad_s, a.speed_max_rad_s)),
+            error_bounds_deg: None,
+        }
+    }
+
+    /// The same context with `bounds` drawn on the error plots.
+    pub fn with_error_bounds(self, bounds: [f64; 3]) -> Self {
+        RunContext {
+            error_bounds_deg: Some(bounds),
+            ..self
+        }
+    }
+}
+
+/// `x` as short as it reads exactly: `0.2`, `5e-5`.
+pub fn short(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
 
 /// A series of one trace of `samples`.
 fn series(
@@ -31,6 +98,54 @@ fn series(
 ) -> Series {
     let (t, y) = samples.trace(channel);
     Series::new(name, t, y, style)
+}
+
+/// The trailing moving average of `y(t)` over `window_s`: each value the
+/// mean of the samples in (t − window_s, t] (fewer at the start).
+pub fn moving_average(t: &[f64], y: &[f64], window_s: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(y.len());
+    let (mut start, mut sum) = (0usize, 0.0);
+    for (i, (&ti, &yi)) in t.iter().zip(y).enumerate() {
+        sum += yi;
+        while start < i && t[start] <= ti - window_s {
+            sum -= y[start];
+            start += 1;
+        }
+        out.push(sum / (i + 1 - start) as f64);
+    }
+    out
+}
+
+/// A trace as one series, or, when `smooth`, as its moving average over
+/// [`SMOOTHING_S`] in `style` drawn over the raw samples in the faint `raw`
+/// colour, 1 px (raw first, so it lies underneath).
+fn traces(
+    samples: &TraceBuffer,
+    name: &str,
+    channel: Channel,
+    style: LineStyle,
+    raw: Color,
+    smooth: bool,
+) -> Vec<Series> {
+    let (t, y) = samples.trace(channel);
+    if !smooth {
+        return vec![Series::new(name, t, y, style)];
+    }
+    let avg = moving_average(&t, &y, SMOOTHING_S);
+    vec![
+        Series::new(
+            format!("{name}, raw"),
+            t.clone(),
+            y,
+            LineStyle::solid(raw).with_width(1),
+        ),
+        Series::new(
+            format!("{name}, {} s average", short(SMOOTHING_S)),
+            t,
+            avg,
+            style,
+        ),
+    ]
 }
 
 /// One panel per axis, built by `panel(axis index, symbol, name)`.
@@ -62,78 +177,184 @@ pub fn attitude_figure(samples: &TraceBuffer, title: &str) -> Figure {
     })
 }
 
-/// Tracking errors η − r per axis, in degrees.
-pub fn errors_figure(samples: &TraceBuffer, title: &str) -> Figure {
+/// Tracking errors η − r per axis, in degrees, with the ultimate-bound
+/// window t ≥ `settle_time_s` shaded and, if the context has them, the
+/// bounds ±b drawn dashed black.
+pub fn errors_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
     three_axes(format!("{title}: tracking errors"), |i, sym, name| {
-        Panel::new(
-            format!("{name} error"),
-            TIME_LABEL,
-            format!("{sym} − {sym}_ref [deg]"),
-        )
-        .with_series(series(
+        let error = series(
             samples,
             "tracking error",
             Channel::Err(i),
             LineStyle::solid(Color::Blue),
-        ))
-    })
-}
-
-/// Control inputs u = u_LQR + u_dist (eq. 18) per axis, in rad²/s².
-pub fn inputs_figure(samples: &TraceBuffer, title: &str) -> Figure {
-    three_axes(format!("{title}: control inputs"), |i, sym, name| {
-        Panel::new(
-            format!("{name} input u_{sym}"),
-            TIME_LABEL,
-            format!("u_{sym} [rad²/s²]"),
-        )
-        .with_series(series(
-            samples,
-            format!("u_{sym}"),
-            Channel::U(i),
-            LineStyle::solid(Color::Blue),
-        ))
-    })
-}
-
-/// The observer's estimate Δ̂ (solid blue) against the true total
-/// disturbance Δ of eq. 26 (wide grey, underneath) and, when w enters at the
-/// input (same units as u), the external disturbance w (red dashed). A
-/// torque-entry w is in N·m and is left out.
-pub fn disturbance_figure(samples: &TraceBuffer, title: &str, entry: Entry) -> Figure {
-    three_axes(format!("{title}: disturbance estimate"), |i, sym, name| {
+        );
+        let end = error.x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let start = error.x.iter().copied().fold(f64::INFINITY, f64::min);
         let mut panel = Panel::new(
-            format!("{name} disturbance"),
+            format!("{name} error"),
             TIME_LABEL,
-            format!("Δ_{sym} [rad²/s²]"),
+            format!("{sym} − {sym}_ref [deg]"),
         )
-        .with_series(series(
-            samples,
-            "true Δ (eq. 26)",
-            Channel::Delta(i),
-            LineStyle::solid(Color::Gray).with_width(4),
-        ))
-        .with_series(series(
-            samples,
-            "estimate Δ̂",
-            Channel::DeltaHat(i),
-            LineStyle::solid(Color::Blue),
-        ));
-        if entry == Entry::Input {
-            panel = panel.with_series(series(
-                samples,
-                "external w",
-                Channel::W(i),
-                LineStyle::dashed(Color::Red),
-            ));
+        .with_series(error)
+        .shaded_x(ctx.settle_time_s, f64::INFINITY);
+        if let (Some(b), true) = (ctx.error_bounds_deg, start <= end) {
+            let style = LineStyle::dashed(Color::Black).with_width(1);
+            panel = panel
+                .with_series(Series::new(
+                    format!("paper's bound ±{}", short(b[i])),
+                    vec![start, end],
+                    vec![b[i]; 2],
+                    style,
+                ))
+                .with_series(Series::new("", vec![start, end], vec![-b[i]; 2], style));
         }
         panel
     })
 }
 
-/// The six rotor speeds in one panel, rad/s.
-pub fn rotors_figure(samples: &TraceBuffer, title: &str) -> Figure {
-    let panel = (0..6).fold(
+/// Control inputs u = u_LQR + u_dist (eq. 18) per axis, in rad²/s²
+/// (smoothed over a faint raw trace when the sensors are noisy).
+pub fn inputs_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
+    three_axes(format!("{title}: control inputs"), |i, sym, name| {
+        let mut panel = Panel::new(
+            format!("{name} input u_{sym}"),
+            TIME_LABEL,
+            format!("u_{sym} [rad²/s²]"),
+        );
+        panel.series = traces(
+            samples,
+            &format!("u_{sym}"),
+            Channel::U(i),
+            LineStyle::solid(Color::Blue),
+            Color::LightBlue,
+            ctx.noisy,
+        );
+        panel
+    })
+}
+
+/// `y` with every point outside `lo..=hi` replaced by NaN (not drawn).
+fn within(y: &[f64], (lo, hi): (f64, f64)) -> Vec<f64> {
+    y.iter()
+        .map(|&v| if (lo..=hi).contains(&v) { v } else { f64::NAN })
+        .collect()
+}
+
+/// The scale of w's own panel: w's range widened by half its span on each
+/// side (±1 around a w that is zero throughout, ±50 % around a constant).
+fn w_scale_range(w: &[f64]) -> (f64, f64) {
+    let lo = w
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    let hi = w
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    if lo > hi {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.5 * span
+    } else if hi != 0.0 {
+        0.5 * hi.abs()
+    } else {
+        1.0
+    };
+    (lo - pad, hi + pad)
+}
+
+/// The observer's estimate Δ̂ and the disturbances, per axis (rows).
+///
+/// (a) Δ̂ (blue) against the true total disturbance Δ of eq. 26 (wide
+/// grey, underneath). (b), when the run has an external disturbance, w on
+/// its own axis (red dashed), so it is not flattened by the spikes of Δ:
+/// in the units of u when it enters at the input, with Δ̂ drawn where it
+/// falls inside w's scale (the paper's comparison, Δ̂ ≈ w); in N·m when it
+/// enters as a torque, alone (Δ̂ is in other units). With noisy sensors Δ̂
+/// and Δ are smoothed over a faint raw Δ̂.
+pub fn disturbance_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
+    let mut panels = Vec::new();
+    for (i, (sym, name)) in AXES.iter().enumerate() {
+        let mut a = Panel::new(
+            if ctx.has_w {
+                format!("(a) {name}: Δ̂ and the true Δ")
+            } else {
+                format!("{name} disturbance")
+            },
+            TIME_LABEL,
+            format!("Δ_{sym} [rad²/s²]"),
+        );
+        let (t, delta) = samples.trace(Channel::Delta(i));
+        let delta = if ctx.noisy {
+            moving_average(&t, &delta, SMOOTHING_S)
+        } else {
+            delta
+        };
+        a.series.push(Series::new(
+            if ctx.noisy {
+                format!("true Δ (eq. 26), {} s average", short(SMOOTHING_S))
+            } else {
+                "true Δ (eq. 26)".into()
+            },
+            t,
+            delta,
+            LineStyle::solid(Color::Gray).with_width(4),
+        ));
+        let dhat = traces(
+            samples,
+            "estimate Δ̂",
+            Channel::DeltaHat(i),
+            LineStyle::solid(Color::Blue),
+            Color::LightBlue,
+            ctx.noisy,
+        );
+        a.series.extend(dhat.iter().cloned());
+        panels.push(a);
+        if !ctx.has_w {
+            continue;
+        }
+        let w = series(
+            samples,
+            "external w",
+            Channel::W(i),
+            LineStyle::dashed(Color::Red),
+        );
+        let mut b = match ctx.entry {
+            Entry::Input => {
+                let scale = w_scale_range(&w.y);
+                let mut b = Panel::new(
+                    format!("(b) {name}: w on its own scale"),
+                    TIME_LABEL,
+                    format!("w_{sym} [rad²/s²]"),
+                );
+                let smoothed = dhat.last().cloned().unwrap_or_default();
+                b.series.push(Series {
+                    label: "Δ̂ (where inside this scale)".into(),
+                    y: within(&smoothed.y, scale),
+                    ..smoothed
+                });
+                b
+            }
+            Entry::Torque => Panel::new(
+                format!("(b) {name}: w, a torque"),
+                TIME_LABEL,
+                format!("w_{sym} [N·m]"),
+            ),
+        };
+        b.series.push(w);
+        panels.push(b);
+    }
+    let columns = if ctx.has_w { 2 } else { 1 };
+    Figure::new(format!("{title}: disturbance estimate"), columns, panels)
+}
+
+/// The six rotor speeds in one panel, rad/s, with ω_min and ω_max dashed.
+pub fn rotors_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
+    let mut panel = (0..6).fold(
         Panel::new("rotor speeds", TIME_LABEL, "ω [rad/s]"),
         |panel, r| {
             panel.with_series(series(
@@ -144,25 +365,44 @@ pub fn rotors_figure(samples: &TraceBuffer, title: &str) -> Figure {
             ))
         },
     );
+    if let Some((lo, hi)) = ctx.rotor_limits_rad_s {
+        let t = &panel.series[0].x;
+        let (start, end) = (
+            t.iter().copied().fold(f64::INFINITY, f64::min),
+            t.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
+        if start <= end {
+            let style = LineStyle::dashed(Color::Black).with_width(1);
+            panel = panel
+                .with_series(Series::new(
+                    "ω_min, ω_max",
+                    vec![start, end],
+                    vec![lo; 2],
+                    style,
+                ))
+                .with_series(Series::new("", vec![start, end], vec![hi; 2], style));
+        }
+    }
     Figure::new(format!("{title}: rotors"), 1, vec![panel])
 }
 
-/// Every figure of a run with its file stem: `attitude`, `errors`, `inputs`,
-/// `disturbance`, and `rotors` when rotors are modelled.
+/// Every figure of a run of `scenario` with its file stem: `attitude`,
+/// `errors`, `inputs`, `disturbance`, and `rotors` when rotors are modelled.
 pub fn run_figures(
     s: &TraceBuffer,
     rotors_modelled: bool,
     title: &str,
-    entry: Entry,
+    scenario: &Scenario,
 ) -> Vec<(&'static str, Figure)> {
+    let ctx = RunContext::of(scenario);
     let mut figures = vec![
         ("attitude", attitude_figure(s, title)),
-        ("errors", errors_figure(s, title)),
-        ("inputs", inputs_figure(s, title)),
-        ("disturbance", disturbance_figure(s, title, entry)),
+        ("errors", errors_figure(s, title, &ctx)),
+        ("inputs", inputs_figure(s, title, &ctx)),
+        ("disturbance", disturbance_figure(s, title, &ctx)),
     ];
     if rotors_modelled {
-        figures.push(("rotors", rotors_figure(s, title)));
+        figures.push(("rotors", rotors_figure(s, title, &ctx)));
     }
     figures
 }
@@ -195,13 +435,25 @@ mod tests {
             .collect()
     }
 
+    fn ctx(entry: Entry) -> RunContext {
+        RunContext {
+            entry,
+            has_w: true,
+            noisy: false,
+            settle_time_s: 0.25,
+            rotor_limits_rad_s: Some((1000.0, 4170.0)),
+            error_bounds_deg: None,
+        }
+    }
+
     #[test]
     fn figures_have_three_axis_panels_with_units_and_data() {
         let s = samples();
+        let c = ctx(Entry::Input);
         for f in [
             attitude_figure(&s, "x"),
-            errors_figure(&s, "x"),
-            inputs_figure(&s, "x"),
+            errors_figure(&s, "x", &c),
+            inputs_figure(&s, "x", &c),
         ] {
             assert_eq!(f.panels.len(), 3);
             assert!(f.title.starts_with("x: "));
@@ -220,21 +472,91 @@ mod tests {
     }
 
     #[test]
-    fn torque_entry_w_is_left_out_of_the_disturbance_figure() {
+    fn w_gets_its_own_panel_in_its_own_units() {
         let s = samples();
+        let input = disturbance_figure(&s, "x", &ctx(Entry::Input));
+        assert_eq!((input.columns, input.panels.len()), (2, 6));
+        let a = &input.panels[0];
+        assert_eq!(a.series.len(), 2, "Δ and Δ̂, no w on the Δ axis");
+        assert!(a.series.iter().all(|s| !s.label.contains('w')));
+        let b = &input.panels[1];
+        assert_eq!(b.y_label, "w_φ [rad²/s²]");
+        assert_eq!(b.series.last().unwrap().label, "external w");
+        // w = 5 throughout: the scale is 5 ± 2.5, and Δ̂ = t (0..0.49) is
+        // outside it everywhere.
+        assert!(b.series[0].y.iter().all(|v| v.is_nan()));
+        let torque = disturbance_figure(&s, "x", &ctx(Entry::Torque));
+        assert_eq!(torque.panels[1].y_label, "w_φ [N·m]");
+        assert_eq!(torque.panels[1].series.len(), 1, "w alone");
+        let none = disturbance_figure(
+            &s,
+            "x",
+            &RunContext {
+                has_w: false,
+                ..ctx(Entry::Input)
+            },
+        );
+        assert_eq!((none.columns, none.panels.len()), (1, 3));
+    }
+
+    #[test]
+    fn noisy_runs_are_smoothed_over_a_faint_raw_trace() {
+        let t = [0.0, 0.1, 0.2, 0.3, 0.4];
+        let y = [1.0, 3.0, 5.0, 7.0, 9.0];
+        // Window 0.2 s: (t − 0.2, t] holds two samples.
+        let avg = moving_average(&t, &y, 0.2);
+        assert_eq!(avg[0], 1.0);
+        assert_eq!(avg[1], 2.0);
+        assert!((avg[4] - 8.0).abs() < 1e-12, "{avg:?}");
+        let s = samples();
+        let noisy = RunContext {
+            noisy: true,
+            ..ctx(Entry::Input)
+        };
+        let f = inputs_figure(&s, "x", &noisy);
+        let p = &f.panels[0];
+        assert_eq!(p.series.len(), 2);
+        assert_eq!(p.series[0].label, "u_φ, raw");
+        assert_eq!(p.series[0].style.color, Color::LightBlue);
+        assert_eq!(p.series[1].label, "u_φ, 0.2 s average");
+        assert_eq!(p.series[1].style.color, Color::Blue);
+    }
+
+    #[test]
+    fn error_plots_shade_the_bound_window_and_draw_the_bounds() {
+        let s = samples();
+        let f = errors_figure(
+            &s,
+            "x",
+            &ctx(Entry::Input).with_error_bounds([2e-4, 5e-5, 2e-6]),
+        );
+        let p = &f.panels[1];
+        assert_eq!(p.shade_x, Some((0.25, f64::INFINITY)));
+        assert_eq!(p.series.len(), 3);
+        assert_eq!(p.series[1].label, "paper's bound ±5e-5");
+        assert_eq!(p.series[1].y, vec![5e-5; 2]);
+        assert_eq!(p.series[2].y, vec![-5e-5; 2]);
+        assert_eq!(p.series[1].x, vec![0.0, 0.49]);
         assert_eq!(
-            disturbance_figure(&s, "x", Entry::Input).panels[0]
+            errors_figure(&s, "x", &ctx(Entry::Input)).panels[0]
                 .series
                 .len(),
-            3
+            1
         );
-        assert_eq!(
-            disturbance_figure(&s, "x", Entry::Torque).panels[0]
-                .series
-                .len(),
-            2
-        );
-        let r = rotors_figure(&s, "x");
-        assert_eq!(r.panels[0].series.len(), 6);
+    }
+
+    #[test]
+    fn rotor_plot_has_the_six_rotors_and_their_limits() {
+        let s = samples();
+        let r = rotors_figure(&s, "x", &ctx(Entry::Input));
+        assert_eq!(r.panels[0].series.len(), 8);
+        assert_eq!(r.panels[0].series[6].label, "ω_min, ω_max");
+        assert_eq!(r.panels[0].series[6].y, vec![1000.0; 2]);
+        assert_eq!(r.panels[0].series[7].y, vec![4170.0; 2]);
+        let ideal = RunContext {
+            rotor_limits_rad_s: None,
+            ..ctx(Entry::Input)
+        };
+        assert_eq!(rotors_figure(&s, "x", &ideal).panels[0].series.len(), 6);
     }
 }

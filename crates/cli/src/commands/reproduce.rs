@@ -337,7 +337,7 @@ fn paper_figures(
             let Some(samples) = run.figures.as_ref().filter(|f| !f.is_empty()) else {
                 return Ok(None);
             };
-            let drawn = figure.build(*half, samples, run.record.facts.scenario.disturbance.entry);
+            let drawn = figure.build(*half, samples, &run.record.facts.scenario);
             let svg = render_svg(&drawn)?;
             let png = render_png(&drawn)?;
             let stem = figure.stem(*half);

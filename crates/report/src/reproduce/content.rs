@@ -278,9 +278,19 @@ fn cases(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
                 .filter(|f| f.half == half && f.figure.case == case && f.figure.mission == mission)
             {
                 doc.figure(
-                    f.figure.caption(half),
+                    f.figure.caption(half, &run.facts.scenario),
                     format!("figures/{}", f.figure.stem(half)),
                     f.svg.clone(),
+                );
+            }
+            if run.facts.scenario.actuators.model == ActuatorModel::Rotors
+                && matches!(run.facts.outcome, Outcome::Completed { .. })
+            {
+                doc.image(
+                    format!(
+                        "Rotor speeds of `{name}`, with ω_min and ω_max (black dashed) of its `[actuators]`"
+                    ),
+                    format!("{name}/rotors.png"),
                 );
             }
             metrics_block(doc, run);

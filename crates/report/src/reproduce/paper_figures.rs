@@ -7,11 +7,15 @@
 //! | 6, 8, 10, 12, 14, 17 | same | control inputs u, rad²/s² |
 //! | 15, 18 | Case 3 hover / aggressive | Δ̂ against w and the true Δ of eq. 26 |
 
-use crate::run_figures::{attitude_figure, disturbance_figure, errors_figure, inputs_figure};
+use crate::run_figures::{
+    attitude_figure, disturbance_figure, errors_figure, inputs_figure, short, RunContext,
+    SMOOTHING_S,
+};
 use crate::trace_buffer::TraceBuffer;
 use hexadob_plot::Figure;
-use hexadob_sim::Entry;
+use hexadob_sim::{Entry, Scenario};
 use hexadob_study::campaign::{preset_name, Half, Mission};
+use hexadob_study::claims::PAPER_BOUNDS_DEG;
 
 /// What a paper figure shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -90,13 +94,60 @@ impl PaperFigure {
         }
     }
 
-    /// The caption: what the paper's figure shows, and which run this is.
-    pub fn caption(&self, half: Half) -> String {
+    /// What the figure draws besides the samples of its run of `scenario`:
+    /// the run's context, with the paper's Case 3 bounds on the error plots.
+    pub fn context(&self, scenario: &Scenario) -> RunContext {
+        let ctx = RunContext::of(scenario);
+        if self.case == 3 {
+            ctx.with_error_bounds(PAPER_BOUNDS_DEG)
+        } else {
+            ctx
+        }
+    }
+
+    /// The caption for the figure drawn from a run of `scenario`: what it
+    /// shows, exactly as drawn, and which run it is.
+    pub fn caption(&self, half: Half, scenario: &Scenario) -> String {
+        let ctx = self.context(scenario);
+        let window = format!(
+            "; shaded: t ≥ {} s, the window of the ultimate bound",
+            short(ctx.settle_time_s)
+        );
+        let bounds = match ctx.error_bounds_deg {
+            Some(b) => format!(
+                "; black dashed: the bounds section 5.3 states, ±({}, {}, {})°",
+                short(b[0]),
+                short(b[1]),
+                short(b[2])
+            ),
+            None => String::new(),
+        };
+        let smoothed = |what: &str| {
+            if ctx.noisy {
+                format!(
+                    "; with sensor noise, {what} drawn as a trailing {} s moving average (dark) over the raw samples (faint)",
+                    short(SMOOTHING_S)
+                )
+            } else {
+                String::new()
+            }
+        };
         let what = match self.kind {
-            Kind::Tracking => "(a) attitude (blue) and reference (red dashed), (b) tracking errors",
-            Kind::Inputs => "attitude control inputs u = u_LQR + u_dist",
+            Kind::Tracking => format!(
+                "(a) attitude (blue) and reference (red dashed), (b) tracking errors{window}{bounds}"
+            ),
+            Kind::Inputs => format!(
+                "attitude control inputs u = u_LQR + u_dist{}",
+                smoothed("u is")
+            ),
             Kind::Disturbance => {
-                "estimated total disturbance Δ̂ (blue), external disturbance w (red dashed) and the true total disturbance Δ of eq. 26 (grey)"
+                let a = "(a) estimated total disturbance Δ̂ (blue) and the true total disturbance Δ of eq. 26 (grey)";
+                let b = match (ctx.has_w, ctx.entry) {
+                    (false, _) => String::new(),
+                    (true, Entry::Input) => ", (b) the external disturbance w (red dashed) on its own scale, in the units of u, with Δ̂ where it falls inside that scale".into(),
+                    (true, Entry::Torque) => ", (b) the external disturbance w (red dashed), a torque in N·m, on its own axis (Δ̂ is in the units of u, so the two are not drawn together)".into(),
+                };
+                format!("{a}{b}{}", smoothed("Δ̂ and Δ are"))
             }
         };
         let design = match half {
@@ -112,8 +163,9 @@ impl PaperFigure {
         )
     }
 
-    /// The figure drawn from the run's recorded samples.
-    pub fn build(&self, half: Half, samples: &TraceBuffer, entry: Entry) -> Figure {
+    /// The figure drawn from the recorded samples of its run of `scenario`.
+    pub fn build(&self, half: Half, samples: &TraceBuffer, scenario: &Scenario) -> Figure {
+        let ctx = self.context(scenario);
         let title = match half {
             Half::Paper => format!(
                 "Fig. {}: Case {}, {} mission",
@@ -129,18 +181,18 @@ impl PaperFigure {
             ),
         };
         match self.kind {
-            Kind::Tracking => tracking_figure(samples, &title),
-            Kind::Inputs => inputs_figure(samples, &title),
-            Kind::Disturbance => disturbance_figure(samples, &title, entry),
+            Kind::Tracking => tracking_figure(samples, &title, &ctx),
+            Kind::Inputs => inputs_figure(samples, &title, &ctx),
+            Kind::Disturbance => disturbance_figure(samples, &title, &ctx),
         }
     }
 }
 
 /// Three rows (roll, pitch, yaw), two columns: (a) attitude and reference,
 /// (b) tracking error.
-pub fn tracking_figure(samples: &TraceBuffer, title: &str) -> Figure {
+pub fn tracking_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
     let attitude = attitude_figure(samples, title).panels;
-    let errors = errors_figure(samples, title).panels;
+    let errors = errors_figure(samples, title, ctx).panels;
     let mut panels = Vec::with_capacity(6);
     for (mut a, mut b) in attitude.into_iter().zip(errors) {
         a.title = format!("(a) {}", a.title);
@@ -188,12 +240,62 @@ mod tests {
                 rotor_speed_rad_s: [0.0; 6],
             })
             .collect();
-        let f = tracking_figure(&TraceBuffer::of(&samples), "Fig. 5");
+        let scenario = hexadob_study::presets::find("paper-case1-hover")
+            .unwrap()
+            .scenario()
+            .unwrap();
+        let ctx = PaperFigure::all()[0].context(&scenario);
+        assert_eq!(ctx.error_bounds_deg, None);
+        let f = tracking_figure(&TraceBuffer::of(&samples), "Fig. 5", &ctx);
         assert_eq!(f.columns, 2);
         assert_eq!(f.panels.len(), 6);
         assert!(f.panels[0].title.starts_with("(a) roll"));
         assert!(f.panels[1].title.starts_with("(b) roll"));
         assert!(f.panels[5].title.starts_with("(b) yaw"));
         assert!(f.panels.iter().all(|p| p.y_label.contains("[deg]")));
+    }
+
+    #[test]
+    fn captions_say_what_is_drawn() {
+        let scenario = |name: &str| {
+            hexadob_study::presets::find(name)
+                .unwrap()
+                .scenario()
+                .unwrap()
+        };
+        let all = PaperFigure::all();
+        let fig15 = all.iter().find(|f| f.number == 15).unwrap();
+        let fig13 = all.iter().find(|f| f.number == 13).unwrap();
+        let fig14 = all.iter().find(|f| f.number == 14).unwrap();
+        // Paper Case 3: w enters at the input, no sensor noise.
+        let paper = fig15.caption(Half::Paper, &scenario("paper-case3-hover"));
+        assert!(
+            paper.contains("w (red dashed) on its own scale, in the units of u"),
+            "{paper}"
+        );
+        assert!(!paper.contains("moving average"), "{paper}");
+        // Tuned Case 3: w is a torque and the sensors are noisy.
+        let tuned_sc = scenario("tuned-case3-hover");
+        let tuned = fig15.caption(Half::Tuned, &tuned_sc);
+        assert!(
+            tuned.contains("a torque in N·m, on its own axis"),
+            "{tuned}"
+        );
+        assert!(tuned.contains("0.2 s moving average"), "{tuned}");
+        assert!(!tuned.contains("in the units of u, with Δ̂"), "{tuned}");
+        let inputs = fig14.caption(Half::Tuned, &tuned_sc);
+        assert!(
+            inputs.contains("u is drawn as a trailing 0.2 s moving average"),
+            "{inputs}"
+        );
+        // The error plots: the shaded window and, for Case 3, the paper's bounds.
+        let track = fig13.caption(Half::Paper, &scenario("paper-case3-hover"));
+        assert!(track.contains("shaded: t ≥ 15 s"), "{track}");
+        assert!(track.contains("±(2e-4, 5e-5, 2e-6)°"), "{track}");
+        let case1 = all[0].caption(Half::Paper, &scenario("paper-case1-hover"));
+        assert!(!case1.contains("black dashed"), "{case1}");
+        // What the captions promise is what the figures hold.
+        let drawn = fig15.build(Half::Tuned, &TraceBuffer::of(&[]), &tuned_sc);
+        assert_eq!(drawn.panels[1].y_label, "w_φ [N·m]");
     }
 }

@@ -115,8 +115,10 @@ pub(super) fn parameters(doc: &mut Document, input: &ReportInput<'_>, half: Half
             3,
             if half == Half::Paper {
                 s("Table 2: controller, K and closed-loop poles")
+            } else if groups.len() == 1 {
+                s("Controller, K and closed-loop poles")
             } else {
-                format!("Controller, K and closed-loop poles ({})", gi + 1)
+                format!("Controller {}: K and closed-loop poles", gi + 1)
             },
             &format!("{}-controller-{}", half.id(), gi + 1),
         );
@@ -282,7 +284,7 @@ fn disturbance_word(sc: &Scenario) -> String {
     }
     for g in &d.gust {
         parts.push(format!(
-            "gust σ = ({}), τ = ({}) s {unit}",
+            "gust σ = ({}) {unit}, correlation time τ = ({}) s",
             axes3(g.std_dev, ""),
             axes3(g.correlation_time_s, "")
         ));
