@@ -7,7 +7,8 @@
 //! caller writes them.
 //!
 //! What the drawing does for the caller:
-//! - x runs from the smallest to the largest x of the panel's data; y spans
+//! - x runs from the smallest to the largest x of the panel's data (widened
+//!   to a tick within 2 % of the span, so 0–29.999 s shows 30); y spans
 //!   the data with a 5 % margin (a constant series gets a ±5 % band, or ±1
 //!   around zero); on a log-y panel, y spans whole decades (plus a 3 %
 //!   margin), so there are always decade ticks.

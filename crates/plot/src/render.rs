@@ -179,6 +179,32 @@ pub(crate) fn draw_figure<DB: DrawingBackend>(
     Ok(())
 }
 
+/// An x range that ends just short of a tick (a run of 30 s sampled up to
+/// 29.99 s) widened to that tick, at either end, so the axis shows its last
+/// (first) tick; "just short" is within 2 % of the span.
+pub(crate) fn round_out_to_ticks((lo, hi): (f64, f64), n: usize) -> (f64, f64) {
+    let ticks = RangedCoordf64::from(lo..hi).key_points(BoldPoints(n));
+    let (Some(&first), Some(&last)) = (ticks.first(), ticks.last()) else {
+        return (lo, hi);
+    };
+    if ticks.len() < 2 {
+        return (lo, hi);
+    }
+    let step = (last - first) / (ticks.len() - 1) as f64;
+    let near = 0.02 * (hi - lo);
+    let new_hi = if last + step > hi && last + step - hi <= near {
+        last + step
+    } else {
+        hi
+    };
+    let new_lo = if first - step < lo && lo - (first - step) <= near {
+        first - step
+    } else {
+        lo
+    };
+    (new_lo, new_hi)
+}
+
 /// Axis ranges, tick labels and label-area sizes of one panel.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Layout {
@@ -285,9 +311,9 @@ pub(crate) fn layout_panel(
     m: &Metrics,
 ) -> Result<Layout, String> {
     let (xe, ye) = panel_extent(panel);
-    let x = x_axis_range(xe);
     let n_x = (cell_w / 120).clamp(3, 10) as usize;
     let n_y = (cell_h / 60).clamp(3, 8) as usize;
+    let x = round_out_to_ticks(x_axis_range(xe), n_x);
     let x_ticks = RangedCoordf64::from(x.0..x.1).key_points(BoldPoints(n_x));
     let (y, y_ticks, y_format) = if panel.y_log {
         let y = log_axis_range(ye);

@@ -459,3 +459,15 @@ fn shaded_interval_is_drawn_behind_the_data_only_where_asked() {
     shaded.panels[0].shade_x = Some((200.0, 300.0));
     assert_eq!(render_png(&shaded).unwrap(), render_png(&plain).unwrap());
 }
+
+#[test]
+fn time_axes_end_on_their_last_tick() {
+    use crate::render::round_out_to_ticks;
+    // 30 s at 1 kHz, last sample at 29.999 s: the axis runs to 30.
+    assert_eq!(round_out_to_ticks((0.0, 29.999), 6), (0.0, 30.0));
+    // Far from a tick, the range stays the data's.
+    assert_eq!(round_out_to_ticks((0.0, 27.0), 6), (0.0, 27.0));
+    // Exactly on a tick: unchanged.
+    assert_eq!(round_out_to_ticks((0.0, 30.0), 6), (0.0, 30.0));
+    assert_eq!(round_out_to_ticks((0.001, 10.0), 6), (0.0, 10.0));
+}
