@@ -520,6 +520,26 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
     );
 }
 
+/// What a reader of `report.html` sees (issue 12): the contents after the
+/// title, the rotor plots as images, superscripts, no literal backticks in
+/// link texts, captions that say what is drawn.
+fn check_html_reads_well(out: &Path) {
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let (h1, nav) = (html.find("<h1").unwrap(), html.find("<nav>").unwrap());
+    assert!(h1 < nav, "contents after the title");
+    for run in runs(Half::Tuned) {
+        let img = format!("<img src=\"{run}/rotors.png\"");
+        assert!(html.contains(&img), "{img}");
+        assert!(out.join(format!("{run}/rotors.png")).is_file());
+    }
+    assert!(html.contains("m<sup>N</sup>") && !html.contains("m^N"));
+    assert!(!html.contains(">`"), "literal backticks in a link text");
+    assert!(html.contains("open loop: its compensation u_dist is zero"));
+    assert!(html.contains("shaded: t ≥ 1 s, the window of the ultimate bound"));
+    assert!(html.contains("a torque in N·m, on its own axis"));
+    assert!(html.contains("0.2 s moving average (dark) over the raw samples (faint)"));
+}
+
 fn out_dir(tmp: &tempfile::TempDir, name: &str) -> PathBuf {
     tmp.path().join(name)
 }
@@ -558,6 +578,7 @@ fn reproduce_writes_a_consistent_report() {
         .chain(runs(Half::Tuned))
         .collect();
     check_report(&out, &names, true);
+    check_html_reads_well(&out);
     // Nothing but the output directory was left next to it.
     let siblings: Vec<_> = std::fs::read_dir(out.parent().unwrap())
         .unwrap()

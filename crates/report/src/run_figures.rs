@@ -134,13 +134,13 @@ fn traces(
     let avg = moving_average(&t, &y, SMOOTHING_S);
     vec![
         Series::new(
-            format!("{name}, raw"),
+            format!("{name} raw"),
             t.clone(),
             y,
             LineStyle::solid(raw).with_width(1),
         ),
         Series::new(
-            format!("{name}, {} s average", short(SMOOTHING_S)),
+            format!("{name} {} s avg", short(SMOOTHING_S)),
             t,
             avg,
             style,
@@ -240,6 +240,18 @@ fn within(y: &[f64], (lo, hi): (f64, f64)) -> Vec<f64> {
         .collect()
 }
 
+/// Share of the samples that must lie inside w's scale for Δ̂ to be drawn
+/// on w's own panel (otherwise it is far off that scale, and only panel
+/// (a) shows it).
+pub const ON_W_SCALE_SHARE: f64 = 0.9;
+
+/// Whether at least [`ON_W_SCALE_SHARE`] of the finite `y` lie in `lo..=hi`.
+fn mostly_within(y: &[f64], (lo, hi): (f64, f64)) -> bool {
+    let finite = y.iter().filter(|v| v.is_finite()).count();
+    let inside = y.iter().filter(|v| (lo..=hi).contains(*v)).count();
+    finite > 0 && inside as f64 >= ON_W_SCALE_SHARE * finite as f64
+}
+
 /// The scale of w's own panel: w's range widened by half its span on each
 /// side (±1 around a w that is zero throughout, ±50 % around a constant).
 fn w_scale_range(w: &[f64]) -> (f64, f64) {
@@ -272,16 +284,17 @@ fn w_scale_range(w: &[f64]) -> (f64, f64) {
 /// (a) Δ̂ (blue) against the true total disturbance Δ of eq. 26 (wide
 /// grey, underneath). (b), when the run has an external disturbance, w on
 /// its own axis (red dashed), so it is not flattened by the spikes of Δ:
-/// in the units of u when it enters at the input, with Δ̂ drawn where it
-/// falls inside w's scale (the paper's comparison, Δ̂ ≈ w); in N·m when it
-/// enters as a torque, alone (Δ̂ is in other units). With noisy sensors Δ̂
+/// in the units of u when it enters at the input, with Δ̂ on the same axis
+/// when at least [`ON_W_SCALE_SHARE`] of it lies inside w's scale (the
+/// paper's comparison, Δ̂ ≈ w); in N·m when it enters as a torque, alone
+/// (Δ̂ is in other units). With noisy sensors Δ̂
 /// and Δ are smoothed over a faint raw Δ̂.
 pub fn disturbance_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Figure {
     let mut panels = Vec::new();
     for (i, (sym, name)) in AXES.iter().enumerate() {
         let mut a = Panel::new(
             if ctx.has_w {
-                format!("(a) {name}: Δ̂ and the true Δ")
+                format!("(a) {name}: estimate and true Δ")
             } else {
                 format!("{name} disturbance")
             },
@@ -294,25 +307,30 @@ pub fn disturbance_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) 
         } else {
             delta
         };
-        a.series.push(Series::new(
+        let true_delta = Series::new(
             if ctx.noisy {
-                format!("true Δ (eq. 26), {} s average", short(SMOOTHING_S))
+                format!("true Δ {} s avg", short(SMOOTHING_S))
             } else {
                 "true Δ (eq. 26)".into()
             },
             t,
             delta,
             LineStyle::solid(Color::Gray).with_width(4),
-        ));
+        );
+        // "estimate" rather than Δ̂: figure text has no combining accents.
         let dhat = traces(
             samples,
-            "estimate Δ̂",
+            "estimate",
             Channel::DeltaHat(i),
             LineStyle::solid(Color::Blue),
             Color::LightBlue,
             ctx.noisy,
         );
-        a.series.extend(dhat.iter().cloned());
+        // The faint raw estimate lies under the smoothed Δ and estimate.
+        let (raw, smoothed) = dhat.split_at(dhat.len() - 1);
+        a.series.extend(raw.iter().cloned());
+        a.series.push(true_delta);
+        a.series.extend(smoothed.iter().cloned());
         panels.push(a);
         if !ctx.has_w {
             continue;
@@ -331,12 +349,13 @@ pub fn disturbance_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) 
                     TIME_LABEL,
                     format!("w_{sym} [rad²/s²]"),
                 );
-                let smoothed = dhat.last().cloned().unwrap_or_default();
-                b.series.push(Series {
-                    label: "Δ̂ (where inside this scale)".into(),
-                    y: within(&smoothed.y, scale),
-                    ..smoothed
-                });
+                let estimate = smoothed.last().cloned().unwrap_or_default();
+                if mostly_within(&estimate.y, scale) {
+                    b.series.push(Series {
+                        y: within(&estimate.y, scale),
+                        ..estimate
+                    });
+                }
                 b
             }
             Entry::Torque => Panel::new(
@@ -483,8 +502,11 @@ mod tests {
         assert_eq!(b.y_label, "w_φ [rad²/s²]");
         assert_eq!(b.series.last().unwrap().label, "external w");
         // w = 5 throughout: the scale is 5 ± 2.5, and Δ̂ = t (0..0.49) is
-        // outside it everywhere.
-        assert!(b.series[0].y.iter().all(|v| v.is_nan()));
+        // outside it everywhere: w alone.
+        assert_eq!(b.series.len(), 1);
+        let mostly: Vec<f64> = [5.0; 9].into_iter().chain([100.0]).collect();
+        assert!(mostly_within(&mostly, (2.5, 7.5)));
+        assert!(!mostly_within(&[5.0, 5.0, 100.0, 100.0], (2.5, 7.5)));
         let torque = disturbance_figure(&s, "x", &ctx(Entry::Torque));
         assert_eq!(torque.panels[1].y_label, "w_φ [N·m]");
         assert_eq!(torque.panels[1].series.len(), 1, "w alone");
@@ -516,9 +538,9 @@ mod tests {
         let f = inputs_figure(&s, "x", &noisy);
         let p = &f.panels[0];
         assert_eq!(p.series.len(), 2);
-        assert_eq!(p.series[0].label, "u_φ, raw");
+        assert_eq!(p.series[0].label, "u_φ raw");
         assert_eq!(p.series[0].style.color, Color::LightBlue);
-        assert_eq!(p.series[1].label, "u_φ, 0.2 s average");
+        assert_eq!(p.series[1].label, "u_φ 0.2 s avg");
         assert_eq!(p.series[1].style.color, Color::Blue);
     }
 

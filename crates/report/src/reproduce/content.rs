@@ -220,6 +220,12 @@ fn conventions(doc: &mut Document, input: &ReportInput<'_>) {
             axes3(r.facts.scenario.simulation.initial_attitude_deg, "")
         ));
     }
+    if let Some(r) = find(input.runs, &preset_name(Half::Paper, 2, Mission::Hover)) {
+        items.push(format!(
+            "**Δ̂ in the LQR-only runs (Cases 1, 2).** The observer of eqs. 28–32 runs there too, with g = ({}) rad/s, but open loop: its compensation u_dist is zero (eq. 18 with u_dist = 0), so Δ̂ and rms(Δ̂ − Δ) of those runs are what the observer would estimate, not something that acted on the plant.",
+            axes3(r.facts.scenario.controller.observer_bandwidth_rad_s, "")
+        ));
+    }
     items.push("**Hover thrust.** Every rotor carries m·g/6: ω_i² = m·g/(6·b) (the paper's u_T = √(m g / 6 b) is that per-rotor speed).".into());
     items.push("**Total disturbance.** The yardstick for Δ̂ is the true Δ of eq. 26, Δ = (V^N)⁻¹·ẍ1 − u, evaluated exactly from the plant's derivative at every controller step; the paper compares Δ̂ with w. Both comparisons are reported.".into());
     items.push("**Literal Table 2 design.** Q and r of Table 2 with Table 1 in SI units give nominal closed-loop poles near 10⁻³ rad/s (see the parameters); that is what the paper's numbers give, and it is what the paper runs fly. The tuned design is offered beside it, not instead of it.".into());

@@ -9,7 +9,7 @@
 
 use crate::run_figures::{
     attitude_figure, disturbance_figure, errors_figure, inputs_figure, short, RunContext,
-    SMOOTHING_S,
+    ON_W_SCALE_SHARE, SMOOTHING_S,
 };
 use crate::trace_buffer::TraceBuffer;
 use hexadob_plot::Figure;
@@ -144,7 +144,7 @@ impl PaperFigure {
                 let a = "(a) estimated total disturbance Δ̂ (blue) and the true total disturbance Δ of eq. 26 (grey)";
                 let b = match (ctx.has_w, ctx.entry) {
                     (false, _) => String::new(),
-                    (true, Entry::Input) => ", (b) the external disturbance w (red dashed) on its own scale, in the units of u, with Δ̂ where it falls inside that scale".into(),
+                    (true, Entry::Input) => format!(", (b) the external disturbance w (red dashed) on its own axis, in the units of u, with Δ̂ (blue) on the same axis when at least {} % of it lies within w's range ± half its span (otherwise Δ̂ is far off w's scale and only (a) shows it)", short(100.0 * ON_W_SCALE_SHARE)),
                     (true, Entry::Torque) => ", (b) the external disturbance w (red dashed), a torque in N·m, on its own axis (Δ̂ is in the units of u, so the two are not drawn together)".into(),
                 };
                 format!("{a}{b}{}", smoothed("Δ̂ and Δ are"))
@@ -270,7 +270,7 @@ mod tests {
         // Paper Case 3: w enters at the input, no sensor noise.
         let paper = fig15.caption(Half::Paper, &scenario("paper-case3-hover"));
         assert!(
-            paper.contains("w (red dashed) on its own scale, in the units of u"),
+            paper.contains("w (red dashed) on its own axis, in the units of u, with Δ̂ (blue) on the same axis when at least 90 %"),
             "{paper}"
         );
         assert!(!paper.contains("moving average"), "{paper}");

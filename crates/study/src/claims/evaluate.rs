@@ -298,7 +298,7 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
             runs: vec![case3],
             criterion: Criterion::new(
                 format!(
-                    "every axis: rms(Δ̂ − w·scale) ≤ {} % of rms(w·scale), scale 1 for w at the input (from timeseries.csv)",
+                    "every axis: rms(Δ̂ − w·scale) ≤ {} % of rms(w·scale), w·scale the disturbance in the units of u: scale 1 for w at the input, 1/(J·V) of the true vehicle for w a torque in N·m (from timeseries.csv)",
                     num(100.0 * ESTIMATE_TOLERANCE)
                 ),
                 move |r| {
