@@ -567,7 +567,15 @@ where
     let base = area.get_base_pixel();
     let (aw, ah) = area.dim_in_pixel();
     let legend_font: TextStyle = font(m.legend).into();
-    if layout.legend_outside {
+    // Decided again on the final plotting area: panels of a column share
+    // the widest right margin, so a legend the layout kept inside may now
+    // meet data, and there is room for it outside.
+    let room_outside = layout.right_margin >= legend.size.0 + 2 * m.margin;
+    let crossed = matches!(
+        place_legend((base, (aw as i32, ah as i32)), legend.size, &decimated),
+        LegendSpot::Outside
+    );
+    if layout.legend_outside || (crossed && room_outside) {
         let cell_base = cell.get_base_pixel();
         let x0 = base.0 - cell_base.0 + aw as i32 + m.margin;
         let y0 = base.1 - cell_base.1;
