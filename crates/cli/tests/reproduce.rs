@@ -537,6 +537,7 @@ fn check_html_reads_well(out: &Path) {
     assert!(html.contains("open loop: its compensation u_dist is zero"));
     assert!(html.contains("shaded: t ≥ 1 s, the window of the ultimate bound"));
     assert!(html.contains("a torque in N·m, on its own axis"));
+    assert!(html.contains("Paper design: inputs beyond what six real rotors give"));
     assert!(html.contains("0.2 s moving average (dark) over the raw samples (faint)"));
 }
 

@@ -65,7 +65,7 @@ fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
     runs.iter().find(|r| r.facts.name == name)
 }
 
-pub(super) fn s(x: &str) -> String {
+pub(crate) fn s(x: &str) -> String {
     x.to_owned()
 }
 
@@ -107,6 +107,7 @@ pub fn build(input: &ReportInput<'_>) -> Document {
         cases(&mut doc, input, half);
         if half == Half::Paper {
             torque_section(&mut doc, input);
+            super::authority::authority_section(&mut doc, input);
         }
         claims_section(&mut doc, input, half);
     }

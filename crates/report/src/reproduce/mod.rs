@@ -6,10 +6,12 @@
 //! | module | holds |
 //! |---|---|
 //! | [`content`] | the report's text, tables and figures, built from the runs; `claims.json` |
+//! | `authority` | the paper runs' inputs beside what six real rotors give |
 //! | `parameters` | its parameter section: Tables 1–2 as run, K, poles, δ_G |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
 //! | [`summary`] | the verdicts in a few lines for the terminal |
 
+mod authority;
 pub mod content;
 pub mod paper_figures;
 mod parameters;
