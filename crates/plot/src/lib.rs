@@ -7,7 +7,8 @@
 //! caller writes them.
 //!
 //! What the drawing does for the caller:
-//! - x runs from the smallest to the largest x of the panel's data; y spans
+//! - x runs from the smallest to the largest x of the panel's data (widened
+//!   to a tick within 2 % of the span, so 0–29.999 s shows 30); y spans
 //!   the data with a 5 % margin (a constant series gets a ±5 % band, or ±1
 //!   around zero); on a log-y panel, y spans whole decades (plus a 3 %
 //!   margin), so there are always decade ticks.
@@ -20,11 +21,13 @@
 //!   costs about as much as the plot is wide. A point with no drawable
 //!   neighbour is drawn as a dot.
 //! - Panels in one column share their y label width, so their plots line up.
-//! - The legend goes to the corner of the panel that the data crosses least.
+//! - The legend goes to a corner of the panel that no line crosses, or, when
+//!   every corner has data in it, outside the plot to its right.
 //! - Text in PNGs is rendered with the embedded DejaVu Sans, so PNGs look the
 //!   same on every machine; SVGs ask for `DejaVu Sans, sans-serif` (the
 //!   layout is measured with DejaVu Sans; a viewer without it substitutes
 //!   its own sans-serif, usually a little narrower).
+//! - A panel may shade an x interval light grey behind its data ([`Panel::shade_x`]).
 //! - Dashed lines are `stroke-dasharray` polylines in SVG and drawn dash by
 //!   dash in PNG.
 

@@ -65,7 +65,7 @@ fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
     runs.iter().find(|r| r.facts.name == name)
 }
 
-pub(super) fn s(x: &str) -> String {
+pub(crate) fn s(x: &str) -> String {
     x.to_owned()
 }
 
@@ -107,6 +107,7 @@ pub fn build(input: &ReportInput<'_>) -> Document {
         cases(&mut doc, input, half);
         if half == Half::Paper {
             torque_section(&mut doc, input);
+            super::authority::authority_section(&mut doc, input);
         }
         claims_section(&mut doc, input, half);
     }
@@ -220,6 +221,12 @@ fn conventions(doc: &mut Document, input: &ReportInput<'_>) {
             axes3(r.facts.scenario.simulation.initial_attitude_deg, "")
         ));
     }
+    if let Some(r) = find(input.runs, &preset_name(Half::Paper, 2, Mission::Hover)) {
+        items.push(format!(
+            "**Δ̂ in the LQR-only runs (Cases 1, 2).** The observer of eqs. 28–32 runs there too, with g = ({}) rad/s, but open loop: its compensation u_dist is zero (eq. 18 with u_dist = 0), so Δ̂ and rms(Δ̂ − Δ) of those runs are what the observer would estimate, not something that acted on the plant.",
+            axes3(r.facts.scenario.controller.observer_bandwidth_rad_s, "")
+        ));
+    }
     items.push("**Hover thrust.** Every rotor carries m·g/6: ω_i² = m·g/(6·b) (the paper's u_T = √(m g / 6 b) is that per-rotor speed).".into());
     items.push("**Total disturbance.** The yardstick for Δ̂ is the true Δ of eq. 26, Δ = (V^N)⁻¹·ẍ1 − u, evaluated exactly from the plant's derivative at every controller step; the paper compares Δ̂ with w. Both comparisons are reported.".into());
     items.push("**Literal Table 2 design.** Q and r of Table 2 with Table 1 in SI units give nominal closed-loop poles near 10⁻³ rad/s (see the parameters); that is what the paper's numbers give, and it is what the paper runs fly. The tuned design is offered beside it, not instead of it.".into());
@@ -278,9 +285,19 @@ fn cases(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
                 .filter(|f| f.half == half && f.figure.case == case && f.figure.mission == mission)
             {
                 doc.figure(
-                    f.figure.caption(half),
+                    f.figure.caption(half, &run.facts.scenario),
                     format!("figures/{}", f.figure.stem(half)),
                     f.svg.clone(),
+                );
+            }
+            if run.facts.scenario.actuators.model == ActuatorModel::Rotors
+                && matches!(run.facts.outcome, Outcome::Completed { .. })
+            {
+                doc.image(
+                    format!(
+                        "Rotor speeds of `{name}`, with ω_min and ω_max (black dashed) of its `[actuators]`"
+                    ),
+                    format!("{name}/rotors.png"),
                 );
             }
             metrics_block(doc, run);
