@@ -342,7 +342,14 @@ fn assert_same_campaign_files(a: &Path, b: &Path) {
     let (ra, rb) = (replays(a), replays(b));
     assert_eq!(ra, rb);
     assert!(!ra.is_empty());
-    let mut files = vec!["runs.parquet", "runs.csv", "scenario.toml", "report.html"];
+    let mut files = vec![
+        "runs.parquet",
+        "runs.csv",
+        "scenario.toml",
+        "report.html",
+        "cdf.svg",
+        "cdf.png",
+    ];
     files.extend(ra.iter().map(String::as_str));
     for f in files {
         let (x, y) = (

@@ -1,4 +1,5 @@
-//! `report.html` of a Monte Carlo campaign (issue 13), written by
+//! `report.html` (and its figure, `cdf.svg`, `cdf.png`) of a Monte Carlo
+//! campaign (issue 13), written by
 //! `montecarlo` and, identically, by `merge`: the failure rate with its Wilson
 //! interval, each metric's quantiles with their intervals, the empirical CDFs
 //! of the worst axis's ultimate bound and rms error and of the saturation
@@ -17,8 +18,9 @@
 //! time, so a merge writes it byte for byte as the unsharded run does.
 
 use super::runs_table::{ParquetRunsReader, TableRow};
+use crate::figure_files::write_figure;
 use anyhow::Context as _;
-use hexadob_plot::{render_svg, Color, Figure, LineStyle, Panel, Series};
+use hexadob_plot::{Color, Figure, LineStyle, Panel, Series};
 use hexadob_report::terminal::sig4;
 use hexadob_report::Document;
 use hexadob_sim::monte_carlo::MonteCarlo;
@@ -240,7 +242,10 @@ pub fn write(
         ],
     );
     if summary.runs > summary.diverged {
-        let svg = render_svg(&figure).context("cannot draw the campaign's CDFs")?;
+        // Written as cdf.svg and cdf.png beside the report (its links), and inlined.
+        let files =
+            write_figure(&figure, &dir.join("cdf")).context("cannot draw the campaign's CDFs")?;
+        let svg = std::fs::read_to_string(&files[0]).context("cannot read cdf.svg back")?;
         doc.figure(
             "Empirical CDFs of the worst axis's ultimate bound and rms error and of the saturation share (dashed: the failure limit).",
             "cdf",
