@@ -25,6 +25,7 @@
 //! | [`field_path`] | paths to scenario fields (`disturbance.sine[0].phase_rad`) on the scenario's serde value |
 //! | [`distributions`] | uniform, normal, truncated-normal, log-uniform, choice; Φ, Φ⁻¹ |
 //! | [`dispersion`] | `[[dispersion]]`: fields drawn per run of a campaign, checked before any run |
+//! | [`field_scale`] | one numeric field swept by a scalar (a multiplier, or an integer's value) for a failure-boundary search |
 //! | [`failure`] | `[failure]`: when a run counts as a failure |
 //! | [`monte_carlo`] | run k of a campaign: its seed from (S, k) alone, its draw, its row of results |
 //! | [`stats`] | Wilson intervals, quantiles with distribution-free intervals, streaming accumulators |
@@ -61,6 +62,7 @@ pub mod error;
 pub mod euler_tracking;
 pub mod failure;
 pub mod field_path;
+pub mod field_scale;
 pub mod metrics;
 pub mod monte_carlo;
 pub mod plant;

@@ -8,6 +8,7 @@
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
 //! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
+//! | [`limit`] | the failure boundary of a campaign: the multiplier (or value) of one field where the failure rate crosses a target, bisected with common random numbers |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!
 //! Nothing here prints or touches files: the command reads and writes, this
@@ -16,6 +17,7 @@
 
 pub mod campaign;
 pub mod claims;
+pub mod limit;
 pub mod montecarlo;
 pub mod presets;
 pub mod scenario_text;

@@ -4,7 +4,11 @@
 //! [`hexadob_study::montecarlo`], written as `runs.parquet` and `runs.csv`
 //! (one row per run, streamed in run-index order; [`super::runs_table`]),
 //! `summary.json`, `report.html` with `replay/` ([`super::campaign_report`])
+//! and `scenario.toml`. With `--find-limit FIELD --target-failure P` it
+//! searches the failure boundary instead ([`limit`]) and writes `limit.json`
 //! and `scenario.toml`.
+
+mod limit;
 
 use super::campaign_report;
 use super::runs_table::{self, TableRow};
@@ -32,7 +36,8 @@ pub struct MonteCarloArgs {
     /// The scenario, with its [[dispersion]] entries and [failure] criteria.
     #[command(flatten)]
     pub source: ScenarioArgs,
-    /// N, the campaign's runs (all shards together), 1 to 1000000.
+    /// N, the campaign's runs (all shards together; with --find-limit, the
+    /// runs of each evaluation), 1 to 1000000.
     #[arg(long, value_name = "N")]
     pub runs: u64,
     /// S, the campaign seed: run k draws from a seed derived from (S, k) alone.
@@ -48,6 +53,38 @@ pub struct MonteCarloArgs {
     /// Job of N completions).
     #[arg(long, value_name = "N")]
     pub shards: Option<u64>,
+    /// Instead of one campaign, search where the failure rate crosses
+    /// --target-failure as FIELD (a scenario path, e.g.
+    /// disturbance.sine[0].amplitude, sensors.delay_samples) grows: a
+    /// multiplier of a float field, the whole value of an integer one, the
+    /// same N runs and seeds at every value. Writes limit.json.
+    #[arg(
+        long,
+        value_name = "FIELD",
+        requires = "target_failure",
+        conflicts_with_all = ["shard", "shards"]
+    )]
+    pub find_limit: Option<String>,
+    /// P, the failure probability whose crossing --find-limit searches, in (0, 1).
+    #[arg(long, value_name = "P", requires = "find_limit")]
+    pub target_failure: Option<f64>,
+    /// LOW:HIGH, the range of the multiplier (or value) to bisect, its ends on
+    /// opposite sides of P; without it the search steps from the nominal
+    /// (doubling while safe, halving while failing).
+    #[arg(long, value_name = "LOW:HIGH", requires = "find_limit", value_parser = limit::parse_range)]
+    pub limit_range: Option<(f64, f64)>,
+    /// The bisection stops when the bracket is no wider than this share of
+    /// its larger end.
+    #[arg(
+        long,
+        value_name = "R",
+        requires = "find_limit",
+        default_value_t = 1e-3
+    )]
+    pub limit_tolerance: f64,
+    /// Most evaluations (of N runs each) of the search, 2 to 200.
+    #[arg(long, value_name = "E", requires = "find_limit", default_value_t = 60)]
+    pub limit_evaluations: u32,
     /// Output folder (see `hexadob simulate --help`: a new one appears
     /// complete or not at all; only hexadob's own files are replaced).
     #[arg(long, value_name = "DIR")]
@@ -147,6 +184,9 @@ fn campaign_error(e: CampaignError, origin: &str) -> anyhow::Error {
 
 /// Runs `hexadob montecarlo`.
 pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
+    if let Some(field) = &args.find_limit {
+        return limit::run(args, field);
+    }
     let loaded = args.source.load()?;
     let (shard, shard_source) =
         shard_env::resolve(args.shard, args.shards, &|name| std::env::var(name).ok())
@@ -224,7 +264,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, report.html, scenario.toml\n",
+            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, report.html, cdf.svg, cdf.png, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
             shard_source.note(&shard),

@@ -1,0 +1,256 @@
+//! `hexadob montecarlo ... --find-limit FIELD --target-failure P`: the
+//! failure boundary of a campaign on one field, searched by
+//! [`hexadob_study::limit::find_limit`] (the same N runs and seeds at every
+//! value), written as `limit.json` and `scenario.toml`, with one line on the
+//! terminal.
+
+use super::MonteCarloArgs;
+use crate::exit::bad_input;
+use crate::out_dir::{print_summary, OutputDir};
+use crate::progress;
+use crate::scenario_source::sim_error;
+use anyhow::Context as _;
+use hexadob_report::terminal::sig4;
+use hexadob_sim::stats::Interval;
+use hexadob_study::limit::{
+    find_limit, LimitError, LimitOutcome, LimitPoint, LimitSearch, LimitSettings, RangeEnd,
+};
+use serde_json::{json, Value};
+
+/// Parses `LOW:HIGH`.
+pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    let (a, b) = text
+        .split_once(':')
+        .ok_or_else(|| format!("expected LOW:HIGH (e.g. 0.5:4), not {text:?}"))?;
+    let number = |s: &str, what: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("the {what} end {s:?} is not a number"))
+    };
+    Ok((number(a, "low")?, number(b, "high")?))
+}
+
+fn interval(i: Interval) -> Value {
+    json!({ "low": i.low, "high": i.high })
+}
+
+fn point(p: &LimitPoint) -> Value {
+    json!({
+        "x": p.x,
+        "failures": p.failures,
+        "runs": p.runs,
+        "failure_probability": p.failure_probability,
+        "failure_probability_wilson_95": interval(p.wilson_95),
+    })
+}
+
+fn range_end(end: &RangeEnd) -> String {
+    match end {
+        RangeEnd::StepsSpent => "the search range or the evaluations were spent".into(),
+        RangeEnd::Zero => "the value reached 0".into(),
+        RangeEnd::Refused(why) => format!("the next value is refused: {why}"),
+    }
+}
+
+/// `limit.json`.
+pub fn limit_json(search: &LimitSearch, scenario_name: &str) -> anyhow::Result<String> {
+    let s = &search.settings;
+    let outcome = match &search.outcome {
+        LimitOutcome::Bracketed {
+            safe,
+            failing,
+            converged,
+        } => json!({
+            "found": "bracketed",
+            "converged": converged,
+            "safe": point(safe),
+            "failing": point(failing),
+        }),
+        LimitOutcome::NeverFails { last, end } => json!({
+            "found": "never_fails",
+            "last": point(last),
+            "stopped_because": range_end(end),
+        }),
+        LimitOutcome::AlwaysFails { last, end } => json!({
+            "found": "always_fails",
+            "last": point(last),
+            "stopped_because": range_end(end),
+        }),
+    };
+    let value = json!({
+        "scenario": scenario_name,
+        "scenario_sha256": search.scenario_sha256,
+        "hexadob_version": search.version,
+        "field": s.field,
+        "x": search.kind.name(),
+        "nominal": search.nominal,
+        "nominal_x": search.nominal_x,
+        "target_failure": s.target_failure,
+        "runs_per_evaluation": s.runs,
+        "seed": s.seed,
+        "range": s.bracket.map(|(a, b)| json!([a, b])),
+        "relative_tolerance": s.relative_tolerance,
+        "max_evaluations": s.max_evaluations,
+        "outcome": outcome,
+        "evaluations": search.evaluations.iter().map(point).collect::<Vec<_>>(),
+        "total_runs": search.total_runs,
+        "wall_time_s": search.wall_time_s,
+    });
+    let mut text = serde_json::to_string_pretty(&value).context("cannot encode limit.json")?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// `x (p = p̂ [low, high])` of a point.
+fn rate(p: &LimitPoint) -> String {
+    format!(
+        "{} (p = {} [{}, {}])",
+        sig4(p.x),
+        sig4(p.failure_probability),
+        sig4(p.wilson_95.low),
+        sig4(p.wilson_95.high)
+    )
+}
+
+/// The terminal line of a search.
+fn summary_line(search: &LimitSearch) -> String {
+    let s = &search.settings;
+    let kind = search.kind.name();
+    let found = match &search.outcome {
+        LimitOutcome::Bracketed {
+            safe,
+            failing,
+            converged,
+        } => format!(
+            "the failure rate crosses {} between {kind} {} (safe) and {} (failing), 95 % Wilson{}",
+            s.target_failure,
+            rate(safe),
+            rate(failing),
+            if *converged {
+                ""
+            } else {
+                "; not converged: the evaluations were spent"
+            }
+        ),
+        LimitOutcome::NeverFails { last, end } => format!(
+            "no crossing of {}: below it up to {kind} {} ({})",
+            s.target_failure,
+            rate(last),
+            range_end(end)
+        ),
+        LimitOutcome::AlwaysFails { last, end } => format!(
+            "no crossing of {}: above it down to {kind} {} ({})",
+            s.target_failure,
+            rate(last),
+            range_end(end)
+        ),
+    };
+    format!(
+        "{}: {found}; {} evaluations of {} runs in {} s",
+        s.field,
+        search.evaluations.len(),
+        s.runs,
+        sig4(search.wall_time_s)
+    )
+}
+
+fn limit_error(e: LimitError, origin: &str) -> anyhow::Error {
+    match e {
+        LimitError::BadSetting { .. } => bad_input(format!("--{e}")),
+        LimitError::Sim(e) => sim_error(e, origin).context("--find-limit"),
+        LimitError::BracketEndRefused { .. } => {
+            crate::exit::bad_input_error(e).context("--limit-range")
+        }
+        LimitError::RunRefused { .. } | LimitError::Campaign(_) => {
+            crate::exit::bad_input_error(e).context(origin.to_owned())
+        }
+    }
+}
+
+/// Runs the search.
+pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
+    let loaded = args.source.load()?;
+    let settings = LimitSettings {
+        bracket: args.limit_range,
+        relative_tolerance: args.limit_tolerance,
+        max_evaluations: args.limit_evaluations,
+        ..LimitSettings::new(
+            field,
+            args.target_failure.unwrap_or(f64::NAN),
+            args.runs,
+            args.seed,
+        )
+    };
+    settings
+        .validate()
+        .map_err(|e| limit_error(e, &loaded.origin))?;
+    // The field and the dispersions are checked before the folder is touched.
+    hexadob_sim::field_scale::FieldScale::new(&loaded.scenario, field)
+        .map_err(|e| limit_error(e.into(), &loaded.origin))?;
+    let out = OutputDir::prepare(&args.out, "montecarlo", args.force)?;
+    let dir = out.staging();
+    let cannot_write = || format!("cannot write the results to {}", args.out.display());
+    let bar = progress::fraction_bar(format!(
+        "failure limit on {field} ({} runs per value)",
+        args.runs
+    ));
+    let budget = f64::from(settings.max_evaluations);
+    let mut done = 0.0;
+    let result = find_limit(&loaded.scenario, &loaded.series(), &settings, |_| {
+        done += 1.0;
+        progress::set_fraction(&bar, done / budget);
+    });
+    bar.finish_and_clear();
+    let search = result.map_err(|e| limit_error(e, &loaded.origin))?;
+
+    let (scenario, copies) = loaded.for_run_folder();
+    (|| {
+        let text = limit_json(&search, &loaded.display_name)?;
+        std::fs::write(dir.join("limit.json"), text).context("cannot write limit.json")?;
+        let toml = scenario
+            .to_toml_string()
+            .context("cannot encode the scenario")?;
+        std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
+        for (rel, bytes) in &copies {
+            let path = dir.join(rel);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)
+                    .with_context(|| format!("cannot create {}", parent.display()))?;
+            }
+            std::fs::write(&path, bytes)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        anyhow::Ok(())
+    })()
+    .with_context(cannot_write)?;
+    out.commit().with_context(cannot_write)?;
+    print_summary(
+        &args.out,
+        &format!(
+            "{} ({}): {}; wrote {}: limit.json, scenario.toml\n",
+            loaded.display_name,
+            loaded.origin,
+            summary_line(&search),
+            args.out.display()
+        ),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_range("0.5:4"), Ok((0.5, 4.0)));
+        assert_eq!(parse_range(" 1 : 2 "), Ok((1.0, 2.0)));
+        for (text, needle) in [
+            ("2", "expected LOW:HIGH"),
+            ("a:2", "low end \"a\""),
+            ("1:b", "high end \"b\""),
+        ] {
+            let e = parse_range(text).unwrap_err();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+    }
+}
