@@ -88,6 +88,11 @@ impl FieldScale {
             .any(|d| FieldPath::parse(&d.field).is_ok_and(|p| p.overlaps(&path)));
         let mut base = scenario.clone();
         base.dispersion.clear();
+        // Seeds may exceed TOML's integers; the path cannot name them anyway.
+        base.sensors.seed = 0;
+        for gust in &mut base.disturbance.gust {
+            gust.seed = 0;
+        }
         let value = Value::try_from(&base).map_err(|e| SimError::Scenario {
             message: e.to_string(),
         })?;
