@@ -136,6 +136,9 @@ pub struct CampaignReport {
     /// `replay/run-K.toml` of each worst run (path in the folder, text), in
     /// the table's order; the page links them.
     pub replays: Vec<(String, String)>,
+    /// The empirical CDFs drawn on the page, for `cdf.svg` and `cdf.png`
+    /// beside it (the figure's links); `None` when no run completed.
+    pub figure: Option<Figure>,
 }
 
 /// The rows of a campaign, as the report keeps them: the three CDFs' values
@@ -291,7 +294,8 @@ impl CampaignRows {
                 ),
             ],
         );
-        if summary.runs > summary.diverged {
+        let drawn = summary.runs > summary.diverged;
+        if drawn {
             let svg = render_svg(&figure).map_err(CampaignReportError::Figure)?;
             doc.figure(
                 "Empirical CDFs of the worst axis's ultimate bound and rms error and of the saturation share (dashed: the failure limit).",
@@ -347,7 +351,11 @@ impl CampaignRows {
             doc.code(commands.join("\n"));
         }
         let html = crate::html::render(&doc, &format!("Monte Carlo campaign: {name}"));
-        Ok(CampaignReport { html, replays })
+        Ok(CampaignReport {
+            html,
+            replays,
+            figure: drawn.then_some(figure),
+        })
     }
 }
 

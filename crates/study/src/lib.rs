@@ -11,6 +11,7 @@
 //! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
 //! | [`shard_env`] | which shard a campaign runs: `--shard`, a Slurm array task or a Kubernetes completion index, from the environment the caller hands in |
 //! | [`shard_merge`] | the shards of one campaign put back together: their summaries checked, their rows in run-index order |
+//! | [`limit`] | the failure boundary of a campaign: the multiplier (or value) of one field where the failure rate crosses a target, bisected with common random numbers |
 //! | [`vs_w`] | Δ̂ against the external disturbance w, accumulated as the samples stream past |
 //!
 //! Nothing here prints or touches files: the command opens, reads and writes
@@ -21,6 +22,7 @@
 pub mod campaign;
 pub mod campaign_table;
 pub mod claims;
+pub mod limit;
 pub mod montecarlo;
 pub mod presets;
 pub mod scenario_text;

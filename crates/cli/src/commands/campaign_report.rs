@@ -1,16 +1,17 @@
 //! The files of a Monte Carlo campaign's report, written by `montecarlo` and,
-//! identically, by `merge`: `report.html` and `replay/run-K.toml` of the
-//! worst runs. What they say is [`hexadob_report::campaign`]; this module
+//! identically, by `merge`: `report.html`, its figure (`cdf.svg`, `cdf.png`)
+//! and `replay/run-K.toml` of the worst runs. What they say is [`hexadob_report::campaign`]; this module
 //! reads the rows back from `runs.parquet` and writes the files.
 
 use super::runs_table;
 use anyhow::Context as _;
 use hexadob_report::campaign::CampaignRows;
+use hexadob_report::folder::figure_files::write_figure;
 use hexadob_sim::Scenario;
 use hexadob_study::montecarlo::CampaignSummary;
 use std::path::Path;
 
-/// Writes `report.html` and `replay/run-K.toml` of the worst runs into `dir`,
+/// Writes `report.html`, `cdf.svg`, `cdf.png` and `replay/run-K.toml` of the worst runs into `dir`,
 /// which holds the campaign's `runs.parquet`. `scenario` is the folder's
 /// `scenario.toml` (series files under `series/`), `name` its display name.
 pub fn write(
@@ -33,6 +34,9 @@ pub fn write(
     }
     for (rel, text) in &report.replays {
         std::fs::write(dir.join(rel), text).with_context(|| format!("cannot write {rel}"))?;
+    }
+    if let Some(figure) = &report.figure {
+        write_figure(figure, &dir.join("cdf")).context("cannot draw the campaign's CDFs")?;
     }
     std::fs::write(dir.join("report.html"), report.html).context("cannot write report.html")
 }
