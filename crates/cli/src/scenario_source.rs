@@ -12,6 +12,7 @@
 
 use crate::exit::bad_input;
 use crate::presets;
+use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::input::{
     read_capped, read_text_capped, size_text, SCENARIO_TOML_MAX_BYTES, SERIES_CSV_MAX_BYTES,
@@ -267,6 +268,21 @@ impl LoadedScenario {
         }
         (scenario, copies)
     }
+}
+
+/// Writes the series copies of [`LoadedScenario::for_run_folder`] (or of a
+/// folder being merged) into `dir`, creating `series/` as needed.
+pub fn write_copies<B: AsRef<[u8]>>(dir: &Path, copies: &[(String, B)]) -> anyhow::Result<()> {
+    for (rel, bytes) in copies {
+        let path = dir.join(rel);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)
+                .with_context(|| format!("cannot create {}", parent.display()))?;
+        }
+        std::fs::write(&path, bytes.as_ref())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
 }
 
 impl LoadedScenario {

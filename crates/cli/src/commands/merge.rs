@@ -23,6 +23,7 @@ use super::montecarlo::summary_json;
 use super::runs_table;
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
+use crate::scenario_source::write_copies;
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::input::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
@@ -178,15 +179,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         std::fs::write(dir.join("scenario.toml"), &scenario_text)
             .context("cannot write scenario.toml")?;
         campaign_report::write(dir, &summary, &scenario, &first.scenario, &columns)?;
-        for (rel, bytes) in &copies {
-            let path = dir.join(rel);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("cannot create {}", parent.display()))?;
-            }
-            std::fs::write(&path, bytes)
-                .with_context(|| format!("cannot write {}", path.display()))?;
-        }
+        write_copies(dir, &copies)?;
         anyhow::Ok(())
     })()
     .with_context(cannot_write)?;
@@ -194,7 +187,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-            "{}: merged {count} shards, {} runs, {} failed, {} diverged; wrote {}: runs.parquet, runs.csv, summary.json, report.html, scenario.toml\n",
+            "{}: merged {count} shards, {} runs, {} failed, {} diverged; wrote {}: runs.parquet, runs.csv, summary.json, report.html, cdf.svg, cdf.png, scenario.toml\n",
             first.scenario,
             summary.runs,
             summary.failures,

@@ -15,7 +15,7 @@ use super::runs_table::{self, TableRow};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{sim_error, ScenarioArgs};
+use crate::scenario_source::{sim_error, write_copies, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::terminal::sig4;
@@ -243,15 +243,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
             .context("cannot encode the scenario")?;
         std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
         campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns)?;
-        for (rel, bytes) in &copies {
-            let path = dir.join(rel);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("cannot create {}", parent.display()))?;
-            }
-            std::fs::write(&path, bytes)
-                .with_context(|| format!("cannot write {}", path.display()))?;
-        }
+        write_copies(dir, &copies)?;
         anyhow::Ok(())
     })()
     .with_context(cannot_write)?;

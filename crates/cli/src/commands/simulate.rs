@@ -5,7 +5,7 @@
 
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{plain_file_name, ScenarioArgs};
+use crate::scenario_source::{plain_file_name, write_copies, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
@@ -81,15 +81,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             rotors_modelled,
             &loaded.display_name,
         )?);
-        for (rel, bytes) in &copies {
-            let path = dir.join(rel);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("cannot create {}", parent.display()))?;
-            }
-            std::fs::write(&path, bytes)
-                .with_context(|| format!("cannot write {}", path.display()))?;
-        }
+        write_copies(dir, &copies)?;
         anyhow::Ok((written, figures.is_reduced()))
     })()
     .with_context(|| format!("cannot write the results to {}", out_path.display()))?;

@@ -8,7 +8,7 @@ use super::MonteCarloArgs;
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::sim_error;
+use crate::scenario_source::{sim_error, write_copies};
 use anyhow::Context as _;
 use hexadob_report::terminal::sig4;
 use hexadob_sim::stats::Interval;
@@ -211,15 +211,7 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
             .to_toml_string()
             .context("cannot encode the scenario")?;
         std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
-        for (rel, bytes) in &copies {
-            let path = dir.join(rel);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent)
-                    .with_context(|| format!("cannot create {}", parent.display()))?;
-            }
-            std::fs::write(&path, bytes)
-                .with_context(|| format!("cannot write {}", path.display()))?;
-        }
+        write_copies(dir, &copies)?;
         anyhow::Ok(())
     })()
     .with_context(cannot_write)?;
