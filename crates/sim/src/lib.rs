@@ -67,6 +67,7 @@ pub mod metrics;
 pub mod monte_carlo;
 pub mod plant;
 pub mod px4_params;
+pub mod rank_select;
 pub mod rotors;
 pub mod run;
 pub mod scenario;

@@ -304,11 +304,28 @@ pub struct MetricSummary {
 fn estimate(sorted_tail: &[f64], n: u64, p: f64) -> Option<QuantileEstimate> {
     // `sorted_tail` holds the largest values x₍ₙ₋ₘ₊₁₎ … x₍ₙ₎, m = its length.
     let m = sorted_tail.len() as u64;
-    let rank = |r: u64| -> Option<f64> {
+    estimate_by_rank(n, p, |r| {
         // 1-based rank r of the whole sample.
         let from = n - m + 1;
         (r >= from && r <= n).then(|| sorted_tail[(r - from) as usize])
-    };
+    })
+}
+
+/// The 1-based ranks the type-7 p-quantile of n values reads: ⌊h⌋ + 1 and,
+/// when there is one, the next, h = (n − 1)p.
+pub(crate) fn type7_ranks(n: u64, p: f64) -> (u64, Option<u64>) {
+    let h = (n - 1) as f64 * p;
+    let lo = h.floor() as u64 + 1;
+    (lo, (lo < n).then_some(lo + 1))
+}
+
+/// The p-quantile of n values (n ≥ 1) with its interval, from `rank` (the
+/// value x₍ᵣ₎ of 1-based rank r, `None` where unknown).
+pub(crate) fn estimate_by_rank(
+    n: u64,
+    p: f64,
+    rank: impl Fn(u64) -> Option<f64>,
+) -> Option<QuantileEstimate> {
     let h = (n - 1) as f64 * p;
     let lo = h.floor() as u64 + 1;
     let frac = h - h.floor();
