@@ -14,8 +14,10 @@
 //!
 //! Runs go in chunks of [`CHUNK_RUNS`]; a chunk's rows are handed to the sink
 //! and dropped before the next chunk starts, so rows never pile up. The
-//! summary keeps, per completed run, one f64 per metric ([`METRICS`]) for its
-//! quantiles: 80 bytes a run, 80 MB at the [`MAX_RUNS`] cap.
+//! quantiles keep no per-run value: [`CampaignRun::summarize`] selects the
+//! ranks they need exactly ([`hexadob_sim::rank_select`]) in four reads of the
+//! stored rows, which the caller hands in (the CLI re-reads `runs.parquet`),
+//! with a few 256 KiB histograms per metric ([`METRICS`]) whatever N.
 //!
 //! ## Summary
 //!
@@ -26,7 +28,8 @@
 //! completed run, the divergence time × rate for one that stopped.
 
 use hexadob_sim::monte_carlo::{MonteCarlo, RowMetrics, RunRow};
-use hexadob_sim::stats::{summarize, FailureCount, Interval, MetricSummary};
+use hexadob_sim::rank_select::summarize_streams;
+use hexadob_sim::stats::{FailureCount, Interval, MetricSummary};
 use hexadob_sim::{Scenario, SimError, TimeSeries};
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
@@ -195,10 +198,11 @@ pub fn scenario_sha256(scenario: &Scenario) -> Result<String, CampaignError> {
 }
 
 /// The summary's accumulators, fed one run at a time in run-index order: the
-/// failure count, the divergences, the vehicle steps and, per metric, the
-/// values of the completed runs. [`run_campaign`] feeds it from the runs, a
-/// merge of shards from their tables; the same rows in the same order give
-/// the same summary, bit for bit.
+/// failure count, the divergences and the vehicle steps; the metrics'
+/// quantiles come at [`CampaignTally::finish`] from reads of the stored rows.
+/// [`run_campaign`] feeds it from the runs, a merge of shards from their
+/// tables; the same rows in the same order give the same summary, bit for
+/// bit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CampaignTally {
     duration_s: f64,
@@ -206,7 +210,6 @@ pub struct CampaignTally {
     count: FailureCount,
     diverged: u64,
     steps: u64,
-    values: Vec<Vec<f64>>,
 }
 
 impl CampaignTally {
@@ -219,39 +222,47 @@ impl CampaignTally {
             count: FailureCount::default(),
             diverged: 0,
             steps: 0,
-            values: vec![Vec::new(); METRICS.len()],
         }
     }
 
     /// Counts one run: whether `[failure]` failed it, when it diverged (if it
-    /// did), its figures (if it completed).
-    pub fn add(&mut self, failed: bool, diverged_at_s: Option<f64>, metrics: Option<&RowMetrics>) {
+    /// did).
+    pub fn add(&mut self, failed: bool, diverged_at_s: Option<f64>) {
         self.count.add(failed);
         self.diverged += u64::from(diverged_at_s.is_some());
         // Controller steps simulated: to the divergence, or to the end.
         let t_s = diverged_at_s.unwrap_or(self.duration_s);
         self.steps += (t_s * self.rate_hz).round() as u64;
-        if let Some(m) = metrics {
-            for (v, (_, get)) in self.values.iter_mut().zip(METRICS) {
-                v.push(get(m));
-            }
-        }
     }
 
     /// Counts one run's row.
     pub fn add_row(&mut self, row: &RunRow) {
-        self.add(row.verdict.failed(), row.diverged_at_s(), row.metrics());
+        self.add(row.verdict.failed(), row.diverged_at_s());
     }
 
     /// The summary of the counted runs of `settings`, which took
-    /// `wall_time_s`.
-    pub fn finish(
+    /// `wall_time_s`. `metrics` reads the counted runs again (any order),
+    /// handing each completed run's figures to its visitor; it is called
+    /// [`hexadob_sim::rank_select::PASSES`] times at most, and its error is
+    /// the result's.
+    pub fn finish<E, S>(
         self,
         settings: &CampaignSettings,
         scenario_sha256: String,
         wall_time_s: f64,
-    ) -> CampaignSummary {
-        CampaignSummary {
+        mut metrics: S,
+    ) -> Result<CampaignSummary, E>
+    where
+        S: FnMut(&mut dyn FnMut(&RowMetrics)) -> Result<(), E>,
+    {
+        let summaries = summarize_streams(METRICS.len(), |visit| {
+            metrics(&mut |m| {
+                for (i, (_, get)) in METRICS.iter().enumerate() {
+                    visit(i, get(m));
+                }
+            })
+        })?;
+        Ok(CampaignSummary {
             settings: *settings,
             runs: self.count.runs,
             failures: self.count.failures,
@@ -260,11 +271,8 @@ impl CampaignTally {
             failure_wilson_95: self.count.wilson_95(),
             metrics: METRICS
                 .iter()
-                .zip(&self.values)
-                .map(|((name, _), v)| MetricRow {
-                    name,
-                    summary: summarize(v),
-                })
+                .zip(summaries)
+                .map(|((name, _), summary)| MetricRow { name, summary })
                 .collect(),
             vehicle_steps: self.steps,
             wall_time_s,
@@ -275,13 +283,44 @@ impl CampaignTally {
             },
             scenario_sha256,
             version: env!("CARGO_PKG_VERSION"),
-        }
+        })
+    }
+}
+
+/// A campaign whose rows went to the sink, before its quantiles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignRun {
+    tally: CampaignTally,
+    settings: CampaignSettings,
+    scenario_sha256: String,
+    wall_time_s: f64,
+}
+
+impl CampaignRun {
+    /// Its failures out of its runs.
+    pub fn count(&self) -> FailureCount {
+        self.tally.count
+    }
+
+    /// The summary, `metrics` reading the rows the sink stored (see
+    /// [`CampaignTally::finish`]).
+    pub fn summarize<E, S>(self, metrics: S) -> Result<CampaignSummary, E>
+    where
+        S: FnMut(&mut dyn FnMut(&RowMetrics)) -> Result<(), E>,
+    {
+        self.tally.finish(
+            &self.settings,
+            self.scenario_sha256,
+            self.wall_time_s,
+            metrics,
+        )
     }
 }
 
 /// Runs the campaign of `scenario` (its `[[dispersion]]` and `[failure]`, with
 /// `series` for its `[[disturbance.series]]`, in order) on rayon's current
-/// pool, handing each row to `sink` in run-index order.
+/// pool, handing each row to `sink` in run-index order; the summary comes
+/// from [`CampaignRun::summarize`] over the stored rows.
 ///
 /// Errors: bad settings or dispersions before any run; a run that cannot be
 /// built (the lowest such run index of its chunk); a row the sink refuses.
@@ -290,7 +329,7 @@ pub fn run_campaign<F>(
     series: &[TimeSeries],
     settings: &CampaignSettings,
     mut sink: F,
-) -> Result<CampaignSummary, CampaignError>
+) -> Result<CampaignRun, CampaignError>
 where
     F: FnMut(&RunRow) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 {
@@ -319,7 +358,12 @@ where
         }
     }
     let wall_time_s = start.elapsed().as_secs_f64();
-    Ok(tally.finish(settings, scenario_sha256, wall_time_s))
+    Ok(CampaignRun {
+        tally,
+        settings: *settings,
+        scenario_sha256,
+        wall_time_s,
+    })
 }
 
 #[cfg(test)]

@@ -182,8 +182,10 @@ fn a_delay_limit_is_the_whole_value_where_the_bound_crosses_the_limit() {
             seed,
             shard: Shard::WHOLE,
         };
-        let summary = run_campaign(&at, &[], &settings, |_| Ok(())).unwrap();
-        assert_eq!(summary.failures, point.failures, "delay {}", point.x);
+        let count = run_campaign(&at, &[], &settings, |_| Ok(()))
+            .unwrap()
+            .count();
+        assert_eq!(count.failures, point.failures, "delay {}", point.x);
     }
 }
 

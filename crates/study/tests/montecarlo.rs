@@ -31,13 +31,20 @@ fn rows(
         seed: 42,
         shard,
     };
-    let mut rows = Vec::new();
-    let summary = pool
+    let mut rows: Vec<RunRow> = Vec::new();
+    let run = pool
         .install(|| {
             run_campaign(scenario, &[], &settings, |row| {
                 rows.push(row.clone());
                 Ok(())
             })
+        })
+        .unwrap();
+    // The quantiles from reads of the stored rows, as the CLI re-reads runs.parquet.
+    let summary = run
+        .summarize(|visit| {
+            rows.iter().filter_map(RunRow::metrics).for_each(visit);
+            Ok::<(), ()>(())
         })
         .unwrap();
     (rows, summary)

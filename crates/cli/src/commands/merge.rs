@@ -8,8 +8,9 @@
 //!
 //! Rows are read from the shards' `runs.parquet` and written in run-index
 //! order ([`MergedRows`]), so a missing, duplicated or foreign row is
-//! refused naming the folder and the row. The summary is computed from the merged rows by the same accumulators
-//! ([`CampaignTally`]) in the same order as in the unsharded run, so
+//! refused naming the folder and the row. The summary is computed from the
+//! merged rows by the same accumulators ([`CampaignTally`], its quantiles from
+//! reads of the merged `runs.parquet`) as in the unsharded run, so
 //! `runs.parquet`, `runs.csv`, `summary.json`, `report.html` (with `replay/`)
 //! and `scenario.toml` are the
 //! unsharded run's, bit for bit, except for the wall time (here the sum of the
@@ -153,7 +154,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     let count = first.shard.count;
     for row in rows {
         let row = row.map_err(bad_input_error)?;
-        tally.add(row.failed, row.diverged_at_s, row.metrics.as_ref());
+        tally.add(row.failed, row.diverged_at_s);
         csv.write_record(runs_table::csv_record(&row))
             .with_context(cannot_write)?;
         parquet.push(row).with_context(cannot_write)?;
@@ -172,7 +173,15 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         shard: Shard::WHOLE,
     };
     let wall_time_s: f64 = infos.iter().map(|s| s.wall_time_s).sum();
-    let summary = tally.finish(&settings, first.scenario_sha256.clone(), wall_time_s);
+    let table = dir.join("runs.parquet");
+    let summary = tally
+        .finish(
+            &settings,
+            first.scenario_sha256.clone(),
+            wall_time_s,
+            |visit| runs_table::read_metrics(&table, &columns, visit),
+        )
+        .with_context(|| format!("cannot read {}", table.display()))?;
     (|| {
         let text = summary_json(&summary, &first.scenario, &columns)?;
         std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;

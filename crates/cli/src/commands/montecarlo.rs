@@ -225,7 +225,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
         Ok(())
     });
     bar.finish_and_clear();
-    let summary = result.map_err(|e| campaign_error(e, &loaded.origin))?;
+    let run = result.map_err(|e| campaign_error(e, &loaded.origin))?;
     csv.flush().with_context(cannot_write)?;
     drop(csv);
     parquet
@@ -233,6 +233,10 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
         .with_context(cannot_write)?
         .flush()
         .with_context(cannot_write)?;
+    let table = dir.join("runs.parquet");
+    let summary = run
+        .summarize(|visit| runs_table::read_metrics(&table, &columns, visit))
+        .with_context(|| format!("cannot read {}", table.display()))?;
 
     let (scenario, copies) = loaded.for_run_folder();
     (|| {

@@ -3,6 +3,7 @@
 //! Parquet encoding) is [`hexadob_study::campaign_table`]; this module opens
 //! the files it is written to and read from.
 
+use hexadob_sim::monte_carlo::RowMetrics;
 pub use hexadob_study::campaign_table::{csv_record, header, ParquetRunsReader, TableRow};
 use hexadob_study::campaign_table::{ParquetRuns, TableError};
 use std::fs::File;
@@ -23,4 +24,22 @@ pub fn open_parquet(
     columns: &[String],
 ) -> Result<ParquetRunsReader<File>, TableError> {
     ParquetRunsReader::new(File::open(path)?, columns)
+}
+
+/// One read of the table at `path` for the summary's quantiles: each
+/// completed run's figures to `visit`, in run-index order
+/// ([`hexadob_study::montecarlo::CampaignTally::finish`] reads it up to four
+/// times, so no per-run value is kept in memory).
+pub fn read_metrics(
+    path: &Path,
+    columns: &[String],
+    visit: &mut dyn FnMut(&RowMetrics),
+) -> Result<(), TableError> {
+    let mut reader = open_parquet(path, columns)?;
+    while let Some(row) = reader.next_row()? {
+        if let Some(m) = &row.metrics {
+            visit(m);
+        }
+    }
+    Ok(())
 }
