@@ -4,22 +4,23 @@
 //! Each f64 maps to the u64 key that orders as `f64::total_cmp` does ([`key`]:
 //! all bits flipped for a negative sign, else the sign bit flipped), so the
 //! r-th smallest value is the value of the r-th smallest key. The keys are
-//! found 16 bits at a time, in [`PASSES`] reads of the source:
+//! found a byte at a time, in [`PASSES`] (8) reads of the source:
 //!
-//! 1. the first read counts n and the histogram of the keys' top 16 bits;
+//! 1. the first read counts n and the histogram of the keys' top byte;
 //!    n gives the 1-based ranks needed (for a [`MetricSummary`]: the type-7
 //!    ranks of p50, p95, p99 and their neighbours, the order-statistic
 //!    interval ranks of p95 and p99, the max n), and the histogram's running
-//!    sum the 16-bit bucket holding each rank and its rank within the bucket;
+//!    sum the bucket holding each rank and its rank within the bucket;
 //! 2. each later read counts, of the values whose key starts with a bucket
-//!    holding a needed rank, the next 16 bits, and so on: after the fourth
+//!    holding a needed rank, the next byte, and so on: after the eighth
 //!    read every needed rank's key, hence its value, is known bit for bit.
 //!
 //! ## Memory
 //!
-//! Per channel (metric), one 65,536-entry u32 histogram per bucket still
-//! holding a needed rank (at most one per rank, usually a few): 256 KiB
-//! each, whatever the number of values. NaN values are left out, as
+//! Per channel (metric), one 256-entry u32 histogram per bucket still
+//! holding a needed rank (at most one per rank): 1 KiB each, whatever the
+//! number of values. (16-bit digits would halve the reads but cost 256 KiB a
+//! histogram, tens of MB over ten metrics.) NaN values are left out, as
 //! [`summarize`] leaves them out, and the results are the same bits as
 //! `summarize`'s: the same ranks read through the same formulas.
 //!
@@ -28,9 +29,9 @@
 use crate::stats::{estimate_by_rank, order_statistic_ranks, type7_ranks, MetricSummary};
 
 /// Bits found per read.
-const DIGIT_BITS: u32 = 16;
+const DIGIT_BITS: u32 = 8;
 
-/// Reads of the source: 64 bits, 16 at a time.
+/// Reads of the source: 64 bits, 8 at a time.
 pub const PASSES: u32 = 64 / DIGIT_BITS;
 
 /// Buckets of a histogram.

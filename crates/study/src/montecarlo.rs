@@ -15,9 +15,9 @@
 //! Runs go in chunks of [`CHUNK_RUNS`]; a chunk's rows are handed to the sink
 //! and dropped before the next chunk starts, so rows never pile up. The
 //! quantiles keep no per-run value: [`CampaignRun::summarize`] selects the
-//! ranks they need exactly ([`hexadob_sim::rank_select`]) in four reads of the
+//! ranks they need exactly ([`hexadob_sim::rank_select`]) in eight reads of the
 //! stored rows, which the caller hands in (the CLI re-reads `runs.parquet`),
-//! with a few 256 KiB histograms per metric ([`METRICS`]) whatever N.
+//! with at most a dozen 1 KiB histograms per metric ([`METRICS`]) whatever N.
 //!
 //! ## Summary
 //!

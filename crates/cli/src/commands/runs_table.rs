@@ -28,7 +28,7 @@ pub fn open_parquet(
 
 /// One read of the table at `path` for the summary's quantiles: each
 /// completed run's figures to `visit`, in run-index order
-/// ([`hexadob_study::montecarlo::CampaignTally::finish`] reads it up to four
+/// ([`hexadob_study::montecarlo::CampaignTally::finish`] reads it up to eight
 /// times, so no per-run value is kept in memory).
 pub fn read_metrics(
     path: &Path,
