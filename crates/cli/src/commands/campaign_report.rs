@@ -1,11 +1,12 @@
 //! The files of a Monte Carlo campaign's report, written by `montecarlo` and,
 //! identically, by `merge`: `report.html`, its figure (`cdf.svg`, `cdf.png`)
 //! and `replay/run-K.toml` of the worst runs. What they say is [`hexadob_report::campaign`]; this module
-//! reads the rows back from `runs.parquet` and writes the files.
+//! reads the rows back from `runs.parquet` (once for the worst runs, up to
+//! eight times more for the CDFs, which keep no per-run value) and writes the files.
 
 use super::runs_table;
 use anyhow::Context as _;
-use hexadob_report::campaign::CampaignRows;
+use hexadob_report::campaign::{CampaignCdfs, CampaignRows};
 use hexadob_report::folder::figure_files::write_figure;
 use hexadob_sim::Scenario;
 use hexadob_study::montecarlo::CampaignSummary;
@@ -28,7 +29,9 @@ pub fn write(
     while let Some(row) = reader.next_row().with_context(cannot_read)? {
         rows.add(row);
     }
-    let report = rows.report(summary, scenario, name)?;
+    let cdfs = CampaignCdfs::select(|visit| runs_table::read_metrics(&path, columns, visit))
+        .with_context(cannot_read)?;
+    let report = rows.report(summary, cdfs, scenario, name)?;
     if !report.replays.is_empty() {
         std::fs::create_dir_all(dir.join("replay")).context("cannot create replay/")?;
     }
