@@ -18,6 +18,8 @@
 //! ranks they need exactly ([`hexadob_sim::rank_select`]) in eight reads of the
 //! stored rows, which the caller hands in (the CLI re-reads `runs.parquet`),
 //! with at most a dozen 1 KiB histograms per metric ([`METRICS`]) whatever N.
+//! The campaign's report draws its CDFs the same way
+//! (`hexadob_report::campaign`), so no step of a campaign keeps a value per run.
 //!
 //! ## Summary
 //!
