@@ -1,25 +1,16 @@
 //! Where a command's scenario comes from (`--preset NAME` or a TOML file),
-//! loading it with its disturbance series files, and sorting simulator
-//! errors into bad input (exit 2) and failed runs (exit 1).
-//!
-//! Every file is read with the caps of [`hexadob_report::folder::input`]; a
-//! series file named by several `[[disturbance.series]]` entries is read and
-//! parsed once.
-//! [`LoadedScenario::for_run_folder`] gives the scenario as a run folder
-//! stores it: the series files are copied into the folder's `series/` and
-//! the scenario names the copies, so the folder's `scenario.toml` reruns as
-//! it is from any working directory.
+//! and sorting simulator errors into bad input (exit 2) and failed runs
+//! (exit 1). Reading the scenario and its disturbance series files, and the
+//! copies a run folder keeps of them, is
+//! [`hexadob_report::folder::scenario_files`].
 
 use crate::exit::bad_input;
 use crate::presets;
-use anyhow::Context as _;
 use clap::Args;
-use hexadob_report::folder::input::{
-    read_capped, read_text_capped, size_text, SCENARIO_TOML_MAX_BYTES, SERIES_CSV_MAX_BYTES,
-    SERIES_CSV_TOTAL_MAX_BYTES,
+pub use hexadob_report::folder::scenario_files::{
+    plain_file_name, write_copies, ScenarioFiles as LoadedScenario,
 };
-use hexadob_sim::{Scenario, SimError, Simulation, TimeSeries};
-use std::collections::{BTreeSet, HashMap};
+use hexadob_sim::SimError;
 use std::path::{Path, PathBuf};
 
 /// The scenario argument of every command that takes one (`design`, `simulate`, `bench`,
@@ -35,272 +26,46 @@ pub struct ScenarioArgs {
     pub scenario: Option<PathBuf>,
 }
 
-/// A parsed, validated scenario with its disturbance series files loaded.
-#[derive(Debug, Clone)]
-pub struct LoadedScenario {
-    /// The scenario.
-    pub scenario: Scenario,
-    /// The distinct series files as read (each once), and for each
-    /// `[[disturbance.series]]` entry the index of its file here.
-    series_files: Vec<SeriesFile>,
-    series_file_of_entry: Vec<usize>,
-    /// Where it came from, for messages: `preset NAME` or the file path.
-    pub origin: String,
-    /// A short name for titles and reports: the scenario's `name`, else the
-    /// preset name or file stem.
-    pub display_name: String,
-}
-
 impl ScenarioArgs {
     /// Loads the preset or file; series files are resolved relative to the
     /// scenario file's directory (for a preset: the current directory).
     /// Every error is bad input and names the file, line or field.
     pub fn load(&self) -> anyhow::Result<LoadedScenario> {
-        match (&self.preset, &self.scenario) {
-            (Some(name), _) => {
-                let scenario = presets::scenario(name)?;
-                finish(
-                    scenario,
-                    Path::new(""),
-                    format!("preset {name}"),
-                    name.clone(),
-                )
-            }
-            (None, Some(path)) => {
-                let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES).map_err(|e| {
-                    bad_input(format!("cannot read scenario file {}: {e}", path.display()))
-                })?;
-                let scenario = Scenario::from_toml_str(&text)
-                    .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-                let base = path.parent().unwrap_or(Path::new(""));
-                let stem = path
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default();
-                finish(scenario, base, path.display().to_string(), stem)
-            }
-            (None, None) => Err(bad_input("give a scenario file or --preset NAME")),
-        }
-    }
-}
-
-fn finish(
-    scenario: Scenario,
-    base: &Path,
-    origin: String,
-    fallback_name: String,
-) -> anyhow::Result<LoadedScenario> {
-    let (series_files, series_file_of_entry) = load_series(&scenario, base, &origin)?;
-    let display_name = if scenario.name.trim().is_empty() {
-        fallback_name
-    } else {
-        scenario.name.clone()
-    };
-    Ok(LoadedScenario {
-        scenario,
-        series_files,
-        series_file_of_entry,
-        origin,
-        display_name,
-    })
-}
-
-/// One distinct series file: where it was read, its bytes and its data.
-#[derive(Debug, Clone)]
-struct SeriesFile {
-    path: PathBuf,
-    bytes: Vec<u8>,
-    series: TimeSeries,
-}
-
-/// Reads and parses every `[[disturbance.series]]` file, relative to `base`
-/// (empty: the current directory; absolute paths stay as they are), each
-/// distinct file once. Returns the distinct files and, per entry, the index
-/// of its file. Errors name the scenario (`origin`), the entry, the file,
-/// the limit passed and, for bad data, the line.
-/// The series' tables and the gusts' together must fit the budget of
-/// [`hexadob_sim::disturbance::MAX_TABLE_BYTES`]: checked after each entry, so
-/// that loading stops at the first one beyond it.
-fn load_series(
-    scenario: &Scenario,
-    base: &Path,
-    origin: &str,
-) -> anyhow::Result<(Vec<SeriesFile>, Vec<usize>)> {
-    let mut files: Vec<SeriesFile> = Vec::new();
-    let mut index_of: HashMap<PathBuf, usize> = HashMap::new();
-    let mut of_entry = Vec::new();
-    let mut total_bytes: u64 = 0;
-    let mut table_bytes: u64 = 0;
-    for (i, spec) in scenario.disturbance.series.iter().enumerate() {
-        let path = base.join(&spec.file);
-        let field = format!("{origin}: disturbance.series[{i}].file");
-        // The same file under two spellings (`w.csv`, `./w.csv`) is one file.
-        let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
-        let k = match index_of.get(&key) {
-            Some(&k) => k,
-            None => {
-                let bytes = read_capped(&path, SERIES_CSV_MAX_BYTES).map_err(|e| {
-                    bad_input(format!("{field}: cannot read {}: {e}", path.display()))
-                })?;
-                let text = std::str::from_utf8(&bytes).map_err(|_| {
-                    bad_input(format!("{field}: {}: not UTF-8 text", path.display()))
-                })?;
-                let series = TimeSeries::from_csv_str(text)
-                    .map_err(|e| bad_input(format!("{field}: {}: {e}", path.display())))?;
-                files.push(SeriesFile {
-                    path: path.clone(),
-                    bytes,
-                    series,
-                });
-                index_of.insert(key, files.len() - 1);
-                files.len() - 1
-            }
+        let loaded = match (&self.preset, &self.scenario) {
+            (Some(name), _) => LoadedScenario::new(
+                presets::scenario(name)?,
+                Path::new(""),
+                format!("preset {name}"),
+                name.clone(),
+            ),
+            (None, Some(path)) => LoadedScenario::from_file(path),
+            (None, None) => return Err(bad_input("give a scenario file or --preset NAME")),
         };
-        total_bytes += files[k].bytes.len() as u64;
-        if total_bytes > SERIES_CSV_TOTAL_MAX_BYTES {
-            return Err(bad_input(format!(
-                "{field}: the series files of entries 0 to {i} add up to {}, more than the {} \
-                 limit for all series of a scenario (a file named by several entries counts \
-                 once per entry: the simulation keeps one table per entry)",
-                size_text(total_bytes),
-                size_text(SERIES_CSV_TOTAL_MAX_BYTES)
-            )));
+        loaded.map_err(bad_input)
+    }
+}
+
+/// A fresh simulation of `loaded` (designs the controller).
+pub fn simulation(loaded: &LoadedScenario) -> anyhow::Result<hexadob_sim::Simulation> {
+    loaded
+        .simulation()
+        .map_err(|e| sim_error(e, &loaded.origin))
+}
+
+/// A simulator error of `loaded`'s run ([`sim_error`]); the divergence of a
+/// campaign run that is expected to diverge (the torque-entry run of `reproduce`,
+/// [`hexadob_study::campaign::expected_divergence`]) says so.
+pub fn run_error(loaded: &LoadedScenario, e: SimError) -> anyhow::Error {
+    let expected = match e {
+        SimError::Diverged { .. } => {
+            hexadob_study::campaign::expected_divergence(&loaded.scenario.name)
         }
-        table_bytes += files[k].series.table_bytes();
-        scenario
-            .disturbance
-            .check_table_budget(scenario.horizon_s(), table_bytes)
-            .map_err(|e| {
-                bad_input(format!(
-                    "{origin}: with disturbance.series[{i}] ({}): {e}",
-                    files[k].path.display()
-                ))
-            })?;
-        of_entry.push(k);
-    }
-    Ok((files, of_entry))
-}
-
-/// `raw` as a plain file name: anything but ASCII letters, digits, `-`, `_` and `.` replaced
-/// by `_`, leading dots removed (never hidden, never `..`), at most 100 characters, and
-/// `fallback` if nothing is left.
-pub fn plain_file_name(raw: &str, fallback: &str) -> String {
-    let clean: String = raw
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    // Never hidden, never empty, short enough for any file system.
-    let clean: String = clean.trim_start_matches('.').chars().take(100).collect();
-    if clean.is_empty() {
-        fallback.to_owned()
-    } else {
-        clean
-    }
-}
-
-/// The name of the copy of `source` in a run folder's `series/`: its
-/// [`plain_file_name`], made unique among `taken` by a `-2`, `-3`… before the extension.
-fn copy_name(source: &Path, taken: &BTreeSet<String>) -> String {
-    let raw = source
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let clean = plain_file_name(&raw, "series.csv");
-    let (stem, ext) = match clean.rfind('.') {
-        Some(dot) if dot > 0 => (clean[..dot].to_owned(), clean[dot..].to_owned()),
-        _ => (clean.clone(), String::new()),
+        _ => None,
     };
-    let mut name = clean;
-    let mut n = 2;
-    while taken.contains(&name) {
-        name = format!("{stem}-{n}{ext}");
-        n += 1;
-    }
-    name
-}
-
-impl LoadedScenario {
-    /// A fresh simulation of the scenario (designs the controller).
-    pub fn simulation(&self) -> anyhow::Result<Simulation> {
-        // The copies live only until it has built its disturbance.
-        Simulation::new(&self.scenario, &self.series()).map_err(|e| sim_error(e, &self.origin))
-    }
-
-    /// One table per `[[disturbance.series]]` entry, in order, as a
-    /// simulation takes them.
-    pub fn series(&self) -> Vec<TimeSeries> {
-        self.series_file_of_entry
-            .iter()
-            .map(|&k| self.series_files[k].series.clone())
-            .collect()
-    }
-
-    /// The scenario as a run folder stores it, and the files to store beside
-    /// it: every distinct series file is copied to `series/<name>` (paths
-    /// relative to the folder) and the scenario's `file` entries name the
-    /// copies, so `scenario.toml` in the folder reruns as it is, from any
-    /// working directory, and the folder is self-contained.
-    pub fn for_run_folder(&self) -> (Scenario, Vec<(String, &[u8])>) {
-        let mut taken = BTreeSet::new();
-        let copies: Vec<(String, &[u8])> = self
-            .series_files
-            .iter()
-            .map(|f| {
-                let name = copy_name(&f.path, &taken);
-                taken.insert(name.clone());
-                (format!("series/{name}"), f.bytes.as_slice())
-            })
-            .collect();
-        let mut scenario = self.scenario.clone();
-        for (spec, &k) in scenario
-            .disturbance
-            .series
-            .iter_mut()
-            .zip(&self.series_file_of_entry)
-        {
-            spec.file.clone_from(&copies[k].0);
-        }
-        (scenario, copies)
-    }
-}
-
-/// Writes the series copies of [`LoadedScenario::for_run_folder`] (or of a
-/// folder being merged) into `dir`, creating `series/` as needed.
-pub fn write_copies<B: AsRef<[u8]>>(dir: &Path, copies: &[(String, B)]) -> anyhow::Result<()> {
-    for (rel, bytes) in copies {
-        let path = dir.join(rel);
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)
-                .with_context(|| format!("cannot create {}", parent.display()))?;
-        }
-        std::fs::write(&path, bytes.as_ref())
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    Ok(())
-}
-
-impl LoadedScenario {
-    /// A simulator error of this scenario's run ([`sim_error`]); the divergence of a
-    /// campaign run that is expected to diverge (the torque-entry run of `reproduce`,
-    /// [`hexadob_study::campaign::expected_divergence`]) says so.
-    pub fn run_error(&self, e: SimError) -> anyhow::Error {
-        let expected = match e {
-            SimError::Diverged { .. } => {
-                hexadob_study::campaign::expected_divergence(&self.scenario.name)
-            }
-            _ => None,
-        };
-        let err = sim_error(e, &self.origin);
-        match expected {
-            Some(why) => err.context(format!("the run diverged, as expected ({why})")),
-            None => err,
-        }
+    let err = sim_error(e, &loaded.origin);
+    match expected {
+        Some(why) => err.context(format!("the run diverged, as expected ({why})")),
+        None => err,
     }
 }
 
@@ -317,90 +82,5 @@ pub fn sim_error(e: SimError, origin: &str) -> anyhow::Error {
             anyhow::anyhow!("{origin}: {e}: {}", source.inner())
         }
         other => bad_input(format!("{origin}: {other}")),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn load_file(path: &Path) -> anyhow::Result<LoadedScenario> {
-        ScenarioArgs {
-            preset: None,
-            scenario: Some(path.to_path_buf()),
-        }
-        .load()
-    }
-
-    #[test]
-    fn a_file_named_by_several_entries_is_read_once_and_copied_once() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir(dir.path().join("sub")).unwrap();
-        std::fs::write(
-            dir.path().join("w.csv"),
-            "t_s,w_phi,w_theta,w_psi\n0,1,2,3\n",
-        )
-        .unwrap();
-        std::fs::write(
-            dir.path().join("sub/w.csv"),
-            "t_s,w_phi,w_theta,w_psi\n0,4,5,6\n",
-        )
-        .unwrap();
-        let mut toml = String::new();
-        for file in ["w.csv", "./w.csv", "sub/../w.csv", "sub/w.csv"] {
-            toml.push_str(&format!("[[disturbance.series]]\nfile = \"{file}\"\n"));
-        }
-        let path = dir.path().join("s.toml");
-        std::fs::write(&path, toml).unwrap();
-        let loaded = load_file(&path).unwrap();
-        assert_eq!(loaded.series_files.len(), 2);
-        assert_eq!(loaded.series_file_of_entry, [0, 0, 0, 1]);
-        let (scenario, copies) = loaded.for_run_folder();
-        let names: Vec<&str> = copies.iter().map(|(n, _)| n.as_str()).collect();
-        assert_eq!(names, ["series/w.csv", "series/w-2.csv"]);
-        let files: Vec<&str> = scenario
-            .disturbance
-            .series
-            .iter()
-            .map(|s| s.file.as_str())
-            .collect();
-        assert_eq!(
-            files,
-            [
-                "series/w.csv",
-                "series/w.csv",
-                "series/w.csv",
-                "series/w-2.csv"
-            ]
-        );
-        assert_eq!(copies[1].1, b"t_s,w_phi,w_theta,w_psi\n0,4,5,6\n");
-    }
-
-    #[test]
-    fn plain_file_names_stay_in_their_folder() {
-        assert_eq!(
-            plain_file_name("paper-case3-hover", "x"),
-            "paper-case3-hover"
-        );
-        assert_eq!(plain_file_name("../../etc/passwd", "x"), "_.._etc_passwd");
-        assert_eq!(plain_file_name("my run: 2°", "x"), "my_run__2_");
-        assert_eq!(plain_file_name("..", "scenario"), "scenario");
-        assert_eq!(plain_file_name("", "scenario"), "scenario");
-    }
-
-    #[test]
-    fn copy_names_are_plain_and_unique() {
-        let taken: BTreeSet<String> = ["a.csv".to_owned(), "a-2.csv".to_owned()].into();
-        assert_eq!(copy_name(Path::new("x/a.csv"), &taken), "a-3.csv");
-        assert_eq!(
-            copy_name(Path::new("..hidden wind.csv"), &taken),
-            "hidden_wind.csv"
-        );
-        assert_eq!(copy_name(Path::new("..."), &taken), "series.csv");
-        assert_eq!(copy_name(Path::new("data"), &BTreeSet::new()), "data");
-        assert_eq!(
-            copy_name(&PathBuf::from("a".repeat(300)), &BTreeSet::new()).len(),
-            100
-        );
     }
 }

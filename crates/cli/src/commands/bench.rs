@@ -1,7 +1,7 @@
 //! `hexadob bench (--preset NAME | SCENARIO.toml) [--json] [--repeat N]`:
 //! times the scenario's closed loop (nothing recorded, nothing written).
 
-use crate::scenario_source::ScenarioArgs;
+use crate::scenario_source::{self, ScenarioArgs};
 use crate::stdout::print;
 use clap::Args;
 use hexadob_report::terminal::sig4;
@@ -43,10 +43,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let mut best: Option<(u64, f64)> = None;
     for _ in 0..args.repeat {
         // Building the simulation (controller design) is not timed.
-        let mut sim = loaded.simulation()?;
+        let mut sim = scenario_source::simulation(&loaded)?;
         let out = sim
             .run_with(&mut NoRecording, |_| {})
-            .map_err(|e| loaded.run_error(e))?;
+            .map_err(|e| scenario_source::run_error(&loaded, e))?;
         let m = out.metrics;
         if best.is_none_or(|(_, wall)| m.wall_time_s < wall) {
             best = Some((m.steps, m.wall_time_s));

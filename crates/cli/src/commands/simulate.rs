@@ -5,7 +5,7 @@
 
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{plain_file_name, write_copies, ScenarioArgs};
+use crate::scenario_source::{self, plain_file_name, write_copies, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
@@ -49,7 +49,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| default_out(&loaded.display_name));
     let out_path = out_path.as_path();
     let out = OutputDir::prepare(out_path, "simulate", args.force)?;
-    let mut sim = loaded.simulation()?;
+    let mut sim = scenario_source::simulation(&loaded)?;
     let rotors_modelled = sim.rotors_modelled();
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
     let dir = out.staging();
@@ -66,7 +66,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 source.inner()
             ))
         }
-        Err(e) => return Err(loaded.run_error(e)),
+        Err(e) => return Err(scenario_source::run_error(&loaded, e)),
     };
 
     let (scenario, copies) = loaded.for_run_folder();

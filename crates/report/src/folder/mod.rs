@@ -13,6 +13,7 @@
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
 //! | [`input`] | input files read with a size cap |
+//! | [`scenario_files`] | a command's scenario with its series files read, and the copies a run folder keeps |
 //!
 //! Nothing here prints; errors carry their sources.
 
@@ -23,6 +24,7 @@ pub mod manifest;
 mod out_dir;
 pub mod reproduce_files;
 pub mod run_files;
+pub mod scenario_files;
 pub mod signals;
 pub mod staging;
 
