@@ -13,6 +13,7 @@
 //! | [`campaign`] | the report of a Monte Carlo campaign: failures, quantiles, CDFs, the worst runs with their replay scenarios |
 //! | [`folder`] | the file layer: output folders written atomically with their manifest, capped input reads |
 //! | [`care_summary`] | what `hexadob lqr` prints: S, K, closed-loop poles, residual and iterations of a CARE solution |
+//! | [`bench_summary`] | what `hexadob bench` prints: the fastest timed run's steps/s and realtime factor, as text or JSON |
 //! | [`design_summary`] | what `hexadob design` prints: K, poles, CARE residual, δ_G |
 //!
 //! The writers and builders return text, documents and figures; nothing here
@@ -21,6 +22,7 @@
 #![forbid(unsafe_code)]
 
 pub mod airframe_summary;
+pub mod bench_summary;
 pub mod campaign;
 pub mod care_summary;
 pub mod design_summary;
