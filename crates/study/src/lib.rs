@@ -9,6 +9,7 @@
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
 //! | [`campaign_table`] | a Monte Carlo campaign's table, one row per run: `runs.csv` records and `runs.parquet` written to and read from what the caller opens |
 //! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
+//! | [`montecarlo_json`] | a campaign's `summary.json` and a failure-boundary search's `limit.json` |
 //! | [`shard_env`] | which shard a campaign runs: `--shard`, a Slurm array task or a Kubernetes completion index, from the environment the caller hands in |
 //! | [`shard_merge`] | the shards of one campaign put back together: their summaries checked, their rows in run-index order |
 //! | [`limit`] | the failure boundary of a campaign: the multiplier (or value) of one field where the failure rate crosses a target, bisected with common random numbers |
@@ -24,6 +25,7 @@ pub mod campaign_table;
 pub mod claims;
 pub mod limit;
 pub mod montecarlo;
+pub mod montecarlo_json;
 pub mod presets;
 pub mod scenario_text;
 pub mod shard_env;

@@ -20,7 +20,6 @@
 //! 200 kB) per shard: [`MAX_SHARDS`] shards at most, 200 MB at that cap.
 
 use super::campaign_report;
-use super::montecarlo::summary_json;
 use super::runs_table;
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
@@ -30,6 +29,7 @@ use clap::Args;
 use hexadob_report::folder::input::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
 use hexadob_sim::Scenario;
 use hexadob_study::montecarlo::{CampaignSettings, CampaignTally, Shard};
+use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_merge::{
     check_shards, MergeError, MergedRows, ShardInfo, ShardTable, MAX_SHARDS,
 };
@@ -183,7 +183,8 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         )
         .with_context(|| format!("cannot read {}", table.display()))?;
     (|| {
-        let text = summary_json(&summary, &first.scenario, &columns)?;
+        let text = summary_json(&summary, &first.scenario, &columns)
+            .context("cannot encode the summary")?;
         std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
         std::fs::write(dir.join("scenario.toml"), &scenario_text)
             .context("cannot write scenario.toml")?;

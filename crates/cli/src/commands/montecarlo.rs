@@ -20,12 +20,9 @@ use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::terminal::sig4;
 use hexadob_sim::monte_carlo::MonteCarlo;
-use hexadob_sim::stats::{Interval, QuantileEstimate};
-use hexadob_study::montecarlo::{
-    run_campaign, CampaignError, CampaignSettings, CampaignSummary, Shard,
-};
+use hexadob_study::montecarlo::{run_campaign, CampaignError, CampaignSettings, Shard};
+use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_env;
-use serde_json::{json, Value};
 use std::fs::File;
 use std::io::{BufWriter, Write as _};
 use std::path::PathBuf;
@@ -116,60 +113,6 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
     Ok(shard)
 }
 
-fn interval(i: Option<Interval>) -> Value {
-    i.map_or(Value::Null, |i| json!({ "low": i.low, "high": i.high }))
-}
-
-fn quantile(q: &QuantileEstimate) -> Value {
-    json!({ "value": q.value, "interval_95": interval(q.interval_95) })
-}
-
-/// `summary.json`.
-pub fn summary_json(
-    summary: &CampaignSummary,
-    scenario_name: &str,
-    columns: &[String],
-) -> anyhow::Result<String> {
-    let metrics: serde_json::Map<String, Value> = summary
-        .metrics
-        .iter()
-        .map(|m| {
-            let value = m.summary.as_ref().map_or(Value::Null, |s| {
-                json!({
-                    "count": s.count,
-                    "p50": s.p50,
-                    "p95": quantile(&s.p95),
-                    "p99": quantile(&s.p99),
-                    "max": s.max,
-                })
-            });
-            (m.name.to_owned(), value)
-        })
-        .collect();
-    let s = &summary.settings;
-    let value = json!({
-        "scenario": scenario_name,
-        "scenario_sha256": summary.scenario_sha256,
-        "hexadob_version": summary.version,
-        "seed": s.seed,
-        "campaign_runs": s.runs,
-        "shard": { "index": s.shard.index, "count": s.shard.count },
-        "dispersed": columns,
-        "runs": summary.runs,
-        "failures": summary.failures,
-        "diverged": summary.diverged,
-        "failure_probability": summary.failure_probability,
-        "failure_probability_wilson_95": interval(summary.failure_wilson_95),
-        "metrics": metrics,
-        "vehicle_steps": summary.vehicle_steps,
-        "wall_time_s": summary.wall_time_s,
-        "vehicle_steps_per_s": summary.vehicle_steps_per_s,
-    });
-    let mut text = serde_json::to_string_pretty(&value).context("cannot encode the summary")?;
-    text.push('\n');
-    Ok(text)
-}
-
 /// A campaign error as a CLI error: bad settings name their flag, a scenario
 /// the simulator refuses is bad input, a row that cannot be written is a
 /// failed run.
@@ -240,7 +183,8 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
 
     let (scenario, copies) = loaded.for_run_folder();
     (|| {
-        let text = summary_json(&summary, &loaded.display_name, &columns)?;
+        let text = summary_json(&summary, &loaded.display_name, &columns)
+            .context("cannot encode the summary")?;
         std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
         let toml = scenario
             .to_toml_string()

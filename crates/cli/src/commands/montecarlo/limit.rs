@@ -11,11 +11,10 @@ use crate::progress;
 use crate::scenario_source::{sim_error, write_copies};
 use anyhow::Context as _;
 use hexadob_report::terminal::sig4;
-use hexadob_sim::stats::Interval;
 use hexadob_study::limit::{
-    find_limit, LimitError, LimitOutcome, LimitPoint, LimitSearch, LimitSettings, RangeEnd,
+    find_limit, LimitError, LimitOutcome, LimitPoint, LimitSearch, LimitSettings,
 };
-use serde_json::{json, Value};
+use hexadob_study::montecarlo_json::{limit_json, range_end};
 
 /// Parses `LOW:HIGH`.
 pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
@@ -28,77 +27,6 @@ pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
             .map_err(|_| format!("the {what} end {s:?} is not a number"))
     };
     Ok((number(a, "low")?, number(b, "high")?))
-}
-
-fn interval(i: Interval) -> Value {
-    json!({ "low": i.low, "high": i.high })
-}
-
-fn point(p: &LimitPoint) -> Value {
-    json!({
-        "x": p.x,
-        "failures": p.failures,
-        "runs": p.runs,
-        "failure_probability": p.failure_probability,
-        "failure_probability_wilson_95": interval(p.wilson_95),
-    })
-}
-
-fn range_end(end: &RangeEnd) -> String {
-    match end {
-        RangeEnd::StepsSpent => "the search range or the evaluations were spent".into(),
-        RangeEnd::Zero => "the value reached 0".into(),
-        RangeEnd::Refused(why) => format!("the next value is refused: {why}"),
-    }
-}
-
-/// `limit.json`.
-pub fn limit_json(search: &LimitSearch, scenario_name: &str) -> anyhow::Result<String> {
-    let s = &search.settings;
-    let outcome = match &search.outcome {
-        LimitOutcome::Bracketed {
-            safe,
-            failing,
-            converged,
-        } => json!({
-            "found": "bracketed",
-            "converged": converged,
-            "safe": point(safe),
-            "failing": point(failing),
-        }),
-        LimitOutcome::NeverFails { last, end } => json!({
-            "found": "never_fails",
-            "last": point(last),
-            "stopped_because": range_end(end),
-        }),
-        LimitOutcome::AlwaysFails { last, end } => json!({
-            "found": "always_fails",
-            "last": point(last),
-            "stopped_because": range_end(end),
-        }),
-    };
-    let value = json!({
-        "scenario": scenario_name,
-        "scenario_sha256": search.scenario_sha256,
-        "hexadob_version": search.version,
-        "field": s.field,
-        "x": search.kind.name(),
-        "nominal": search.nominal,
-        "nominal_x": search.nominal_x,
-        "target_failure": s.target_failure,
-        "runs_per_evaluation": s.runs,
-        "seed": s.seed,
-        "range": s.bracket.map(|(a, b)| json!([a, b])),
-        "relative_tolerance": s.relative_tolerance,
-        "max_evaluations": s.max_evaluations,
-        "outcome": outcome,
-        "evaluations": search.evaluations.iter().map(point).collect::<Vec<_>>(),
-        "total_runs": search.total_runs,
-        "wall_time_s": search.wall_time_s,
-    });
-    let mut text = serde_json::to_string_pretty(&value).context("cannot encode limit.json")?;
-    text.push('\n');
-    Ok(text)
 }
 
 /// `x (p = p̂ [low, high])` of a point.
@@ -205,7 +133,7 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
 
     let (scenario, copies) = loaded.for_run_folder();
     (|| {
-        let text = limit_json(&search, &loaded.display_name)?;
+        let text = limit_json(&search, &loaded.display_name).context("cannot encode limit.json")?;
         std::fs::write(dir.join("limit.json"), text).context("cannot write limit.json")?;
         let toml = scenario
             .to_toml_string()
