@@ -5,8 +5,9 @@
 //! summary printed once the output is in place.
 
 use crate::exit::bad_input_error;
+use crate::scenario_source::write_copies;
 use crate::signals;
-use anyhow::anyhow;
+use anyhow::{anyhow, Context as _};
 use hexadob_report::folder::{self, manifest::Manifest, FolderError};
 use std::path::Path;
 
@@ -44,6 +45,31 @@ impl OutputDir {
     /// failure is a failed run (exit 1).
     pub fn commit(self) -> anyhow::Result<Manifest> {
         self.0.commit().map_err(folder_error)
+    }
+
+    /// The end of a command: each of `files` (name, text), then what `more`
+    /// writes, then the series `copies` ([`write_copies`]) into the staging
+    /// folder, which is then committed. Any failure says `cannot_write()`.
+    pub fn write_and_commit<B: AsRef<[u8]>>(
+        self,
+        files: &[(&str, &str)],
+        more: impl FnOnce(&Path) -> anyhow::Result<()>,
+        copies: &[(String, B)],
+        cannot_write: &dyn Fn() -> String,
+    ) -> anyhow::Result<()> {
+        let dir = self.staging();
+        (|| {
+            for (name, text) in files {
+                std::fs::write(dir.join(name), text)
+                    .with_context(|| format!("cannot write {name}"))?;
+            }
+            more(dir)?;
+            write_copies(dir, copies)?;
+            anyhow::Ok(())
+        })()
+        .with_context(cannot_write)?;
+        self.commit().with_context(cannot_write)?;
+        Ok(())
     }
 }
 

@@ -20,10 +20,9 @@
 //! 200 kB) per shard: [`MAX_SHARDS`] shards at most, 200 MB at that cap.
 
 use super::campaign_report;
-use super::runs_table;
+use super::runs_table::{self, RunsWriter};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
-use crate::scenario_source::write_copies;
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::input::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
@@ -33,8 +32,6 @@ use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_merge::{
     check_shards, MergeError, MergedRows, ShardInfo, ShardTable, MAX_SHARDS,
 };
-use std::fs::File;
-use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 /// Largest `summary.json` read: 1 MiB.
@@ -144,28 +141,15 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     let out = OutputDir::prepare(&args.out, "merge", args.force)?;
     let dir = out.staging();
     let cannot_write = || format!("cannot write the merged results to {}", args.out.display());
-    let file = File::create_new(dir.join("runs.csv")).with_context(cannot_write)?;
-    let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    csv.write_record(runs_table::header(&columns))
-        .with_context(cannot_write)?;
-    let mut parquet = runs_table::create_parquet(&dir.join("runs.parquet"), &columns)
-        .with_context(cannot_write)?;
+    let mut table = RunsWriter::create(dir, &columns).with_context(cannot_write)?;
     let mut tally = CampaignTally::new(&scenario);
     let count = first.shard.count;
     for row in rows {
         let row = row.map_err(bad_input_error)?;
         tally.add(row.failed, row.diverged_at_s);
-        csv.write_record(runs_table::csv_record(&row))
-            .with_context(cannot_write)?;
-        parquet.push(row).with_context(cannot_write)?;
+        table.push(row).with_context(cannot_write)?;
     }
-    csv.flush().with_context(cannot_write)?;
-    drop(csv);
-    parquet
-        .finish()
-        .with_context(cannot_write)?
-        .flush()
-        .with_context(cannot_write)?;
+    table.finish().with_context(cannot_write)?;
 
     let settings = CampaignSettings {
         runs: first.campaign_runs,
@@ -182,18 +166,15 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
             |visit| runs_table::read_metrics(&table, &columns, visit),
         )
         .with_context(|| format!("cannot read {}", table.display()))?;
-    (|| {
-        let text = summary_json(&summary, &first.scenario, &columns)
-            .context("cannot encode the summary")?;
-        std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
-        std::fs::write(dir.join("scenario.toml"), &scenario_text)
-            .context("cannot write scenario.toml")?;
-        campaign_report::write(dir, &summary, &scenario, &first.scenario, &columns)?;
-        write_copies(dir, &copies)?;
-        anyhow::Ok(())
-    })()
-    .with_context(cannot_write)?;
-    out.commit().with_context(cannot_write)?;
+    let json = summary_json(&summary, &first.scenario, &columns)
+        .context("cannot encode the summary")
+        .with_context(cannot_write)?;
+    out.write_and_commit(
+        &[("summary.json", &json), ("scenario.toml", &scenario_text)],
+        |dir| campaign_report::write(dir, &summary, &scenario, &first.scenario, &columns),
+        &copies,
+        &cannot_write,
+    )?;
     print_summary(
         &args.out,
         &format!(

@@ -11,11 +11,11 @@
 mod limit;
 
 use super::campaign_report;
-use super::runs_table::{self, TableRow};
+use super::runs_table::{self, RunsWriter, TableRow};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{sim_error, write_copies, ScenarioArgs};
+use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::terminal::sig4;
@@ -23,8 +23,6 @@ use hexadob_sim::monte_carlo::MonteCarlo;
 use hexadob_study::montecarlo::{run_campaign, CampaignError, CampaignSettings, Shard};
 use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_env;
-use std::fs::File;
-use std::io::{BufWriter, Write as _};
 use std::path::PathBuf;
 
 /// Arguments of `hexadob montecarlo`.
@@ -150,52 +148,38 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let dir = out.staging();
     let cannot_write = || format!("cannot write the results to {}", args.out.display());
 
-    let file = File::create_new(dir.join("runs.csv")).with_context(cannot_write)?;
-    let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    csv.write_record(runs_table::header(&columns))
-        .with_context(cannot_write)?;
-    let mut parquet = runs_table::create_parquet(&dir.join("runs.parquet"), &columns)
-        .with_context(cannot_write)?;
+    let mut table = RunsWriter::create(dir, &columns).with_context(cannot_write)?;
     let total = settings.shard.run_indices(settings.runs).count();
     let bar = progress::fraction_bar(format!("{} runs of {}", total, loaded.display_name));
     let mut done = 0usize;
     let result = run_campaign(&loaded.scenario, &loaded.series(), &settings, |row| {
-        let row = TableRow::from(row);
-        csv.write_record(runs_table::csv_record(&row))?;
-        parquet.push(row)?;
+        table.push(TableRow::from(row))?;
         done += 1;
         progress::set_fraction(&bar, done as f64 / total.max(1) as f64);
         Ok(())
     });
     bar.finish_and_clear();
     let run = result.map_err(|e| campaign_error(e, &loaded.origin))?;
-    csv.flush().with_context(cannot_write)?;
-    drop(csv);
-    parquet
-        .finish()
-        .with_context(cannot_write)?
-        .flush()
-        .with_context(cannot_write)?;
+    table.finish().with_context(cannot_write)?;
     let table = dir.join("runs.parquet");
     let summary = run
         .summarize(|visit| runs_table::read_metrics(&table, &columns, visit))
         .with_context(|| format!("cannot read {}", table.display()))?;
 
     let (scenario, copies) = loaded.for_run_folder();
-    (|| {
-        let text = summary_json(&summary, &loaded.display_name, &columns)
-            .context("cannot encode the summary")?;
-        std::fs::write(dir.join("summary.json"), text).context("cannot write summary.json")?;
-        let toml = scenario
-            .to_toml_string()
-            .context("cannot encode the scenario")?;
-        std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
-        campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns)?;
-        write_copies(dir, &copies)?;
-        anyhow::Ok(())
-    })()
-    .with_context(cannot_write)?;
-    out.commit().with_context(cannot_write)?;
+    let json = summary_json(&summary, &loaded.display_name, &columns)
+        .context("cannot encode the summary")
+        .with_context(cannot_write)?;
+    let toml = scenario
+        .to_toml_string()
+        .context("cannot encode the scenario")
+        .with_context(cannot_write)?;
+    out.write_and_commit(
+        &[("summary.json", &json), ("scenario.toml", &toml)],
+        |dir| campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns),
+        &copies,
+        &cannot_write,
+    )?;
 
     let p = summary.failure_probability.map_or("-".to_owned(), sig4);
     let wilson = summary.failure_wilson_95.map_or(String::new(), |w| {

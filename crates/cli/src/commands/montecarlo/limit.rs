@@ -8,7 +8,7 @@ use super::MonteCarloArgs;
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{sim_error, write_copies};
+use crate::scenario_source::sim_error;
 use anyhow::Context as _;
 use hexadob_report::terminal::sig4;
 use hexadob_study::limit::{
@@ -116,7 +116,6 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
     hexadob_sim::field_scale::FieldScale::new(&loaded.scenario, field)
         .map_err(|e| limit_error(e.into(), &loaded.origin))?;
     let out = OutputDir::prepare(&args.out, "montecarlo", args.force)?;
-    let dir = out.staging();
     let cannot_write = || format!("cannot write the results to {}", args.out.display());
     let bar = progress::fraction_bar(format!(
         "failure limit on {field} ({} runs per value)",
@@ -132,18 +131,19 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
     let search = result.map_err(|e| limit_error(e, &loaded.origin))?;
 
     let (scenario, copies) = loaded.for_run_folder();
-    (|| {
-        let text = limit_json(&search, &loaded.display_name).context("cannot encode limit.json")?;
-        std::fs::write(dir.join("limit.json"), text).context("cannot write limit.json")?;
-        let toml = scenario
-            .to_toml_string()
-            .context("cannot encode the scenario")?;
-        std::fs::write(dir.join("scenario.toml"), toml).context("cannot write scenario.toml")?;
-        write_copies(dir, &copies)?;
-        anyhow::Ok(())
-    })()
-    .with_context(cannot_write)?;
-    out.commit().with_context(cannot_write)?;
+    let json = limit_json(&search, &loaded.display_name)
+        .context("cannot encode limit.json")
+        .with_context(cannot_write)?;
+    let toml = scenario
+        .to_toml_string()
+        .context("cannot encode the scenario")
+        .with_context(cannot_write)?;
+    out.write_and_commit(
+        &[("limit.json", &json), ("scenario.toml", &toml)],
+        |_| Ok(()),
+        &copies,
+        &cannot_write,
+    )?;
     print_summary(
         &args.out,
         &format!(
