@@ -111,6 +111,13 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
     Ok(shard)
 }
 
+/// `scenario.toml` of a campaign's folder.
+fn encode_scenario(scenario: &hexadob_sim::Scenario) -> anyhow::Result<String> {
+    scenario
+        .to_toml_string()
+        .context("cannot encode the scenario")
+}
+
 /// A campaign error as a CLI error: bad settings name their flag, a scenario
 /// the simulator refuses is bad input, a row that cannot be written is a
 /// failed run.
@@ -170,10 +177,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let json = summary_json(&summary, &loaded.display_name, &columns)
         .context("cannot encode the summary")
         .with_context(cannot_write)?;
-    let toml = scenario
-        .to_toml_string()
-        .context("cannot encode the scenario")
-        .with_context(cannot_write)?;
+    let toml = encode_scenario(&scenario).with_context(cannot_write)?;
     out.write_and_commit(
         &[("summary.json", &json), ("scenario.toml", &toml)],
         |dir| campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns),

@@ -4,7 +4,7 @@
 //! value), written as `limit.json` and `scenario.toml`, with one line on the
 //! terminal.
 
-use super::MonteCarloArgs;
+use super::{encode_scenario, MonteCarloArgs};
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
@@ -134,10 +134,7 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
     let json = limit_json(&search, &loaded.display_name)
         .context("cannot encode limit.json")
         .with_context(cannot_write)?;
-    let toml = scenario
-        .to_toml_string()
-        .context("cannot encode the scenario")
-        .with_context(cannot_write)?;
+    let toml = encode_scenario(&scenario).with_context(cannot_write)?;
     out.write_and_commit(
         &[("limit.json", &json), ("scenario.toml", &toml)],
         |_| Ok(()),
