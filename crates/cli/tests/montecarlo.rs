@@ -5,7 +5,7 @@ use std::path::Path;
 
 mod common;
 
-use common::{assert_ok, hexadob, hexadob_env, stderr, stdout};
+use common::{assert_ok, folder_with, hexadob, hexadob_env, montecarlo, stderr, stdout};
 
 /// The dispersed case-3 preset shortened to 1 s, failing on an ultimate bound
 /// above 0.003 deg so that some runs fail and some do not.
@@ -69,22 +69,9 @@ fn rows(dir: &Path) -> Vec<String> {
 
 #[test]
 fn a_campaign_writes_one_row_per_run_and_a_summary_that_agrees() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let out = hexadob(
-        dir,
-        &[
-            "montecarlo",
-            "s.toml",
-            "--runs",
-            "30",
-            "--seed",
-            "7",
-            "--out",
-            "mc",
-        ],
-    );
+    let out = montecarlo(dir, "30", &["--seed", "7"], "mc");
     assert_ok(&out);
     // Not a terminal: no progress bar, nothing on stderr; one summary line.
     assert_eq!(stderr(&out), "");
@@ -201,34 +188,27 @@ fn assert_parquet_equals_csv(dir: &Path) {
 
 #[test]
 fn runs_parquet_holds_the_csv_rows_bit_for_bit() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let args = [
-        "montecarlo",
-        "s.toml",
-        "--runs",
-        "9",
-        "--seed",
-        "3",
-        "--out",
-        "mc",
-    ];
-    assert_ok(&hexadob(dir, &args));
+    assert_ok(&montecarlo(dir, "9", &["--seed", "3"], "mc"));
     assert_parquet_equals_csv(&dir.join("mc"));
+}
+
+/// `montecarlo s.toml --runs 11 --seed 5 [extra…] --out OUT`, which must succeed.
+fn eleven_runs(dir: &Path, out: &str, extra: &[&str]) {
+    assert_ok(&montecarlo(
+        dir,
+        "11",
+        &[&["--seed", "5"], extra].concat(),
+        out,
+    ));
 }
 
 #[test]
 fn shards_together_write_the_unsharded_rows() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let run = |out: &str, extra: &[&str]| {
-        let mut args = vec!["montecarlo", "s.toml", "--runs", "11", "--seed", "5"];
-        args.extend(extra);
-        args.extend(["--out", out]);
-        assert_ok(&hexadob(dir, &args));
-    };
+    let run = |out: &str, extra: &[&str]| eleven_runs(dir, out, extra);
     run("all", &[]);
     run("a", &["--shard", "1/2"]);
     run("b", &["--shard", "2/2"]);
@@ -253,9 +233,8 @@ fn shards_together_write_the_unsharded_rows() {
 
 #[test]
 fn bad_settings_exit_2_naming_the_flag_and_write_nothing() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
     for (extra, needles) in [
         (&["--runs", "0"][..], &["--runs", "1000000"][..]),
         (&["--runs", "1000001"], &["--runs", "1000001", "limit"]),
@@ -328,15 +307,9 @@ fn assert_same_campaign_files(a: &Path, b: &Path) {
 
 #[test]
 fn merged_shards_are_the_unsharded_campaign_byte_for_byte() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let run = |out: &str, extra: &[&str]| {
-        let mut args = vec!["montecarlo", "s.toml", "--runs", "11", "--seed", "5"];
-        args.extend(extra);
-        args.extend(["--out", out]);
-        assert_ok(&hexadob(dir, &args));
-    };
+    let run = |out: &str, extra: &[&str]| eleven_runs(dir, out, extra);
     run("all", &[]);
     for i in 1..=3 {
         run(&format!("s{i}"), &["--shard", &format!("{i}/3")]);
@@ -369,23 +342,15 @@ fn merged_shards_are_the_unsharded_campaign_byte_for_byte() {
 
 #[test]
 fn merge_refuses_shards_of_other_campaigns_missing_or_twice_naming_the_folder() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
     let run = |out: &str, seed: &str, shard: &str| {
-        let args = [
-            "montecarlo",
-            "s.toml",
-            "--runs",
+        assert_ok(&montecarlo(
+            dir,
             "5",
-            "--seed",
-            seed,
-            "--shard",
-            shard,
-            "--out",
+            &["--seed", seed, "--shard", shard],
             out,
-        ];
-        assert_ok(&hexadob(dir, &args));
+        ));
     };
     run("a1", "1", "1/2");
     run("a2", "1", "2/2");
@@ -500,9 +465,8 @@ fn merge_refuses_shards_of_other_campaigns_missing_or_twice_naming_the_folder() 
 
 #[test]
 fn the_shard_comes_from_a_slurm_array_task_or_a_kubernetes_completion_index() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
     let args = |out: &'static str| {
         [
             "montecarlo",
@@ -578,20 +542,9 @@ fn the_shard_comes_from_a_slurm_array_task_or_a_kubernetes_completion_index() {
 
 #[test]
 fn the_report_lists_the_worst_runs_and_each_replays_as_one_simulate_bit_for_bit() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let args = [
-        "montecarlo",
-        "s.toml",
-        "--runs",
-        "12",
-        "--seed",
-        "2",
-        "--out",
-        "mc",
-    ];
-    assert_ok(&hexadob(dir, &args));
+    assert_ok(&montecarlo(dir, "12", &["--seed", "2"], "mc"));
     let mc = dir.join("mc");
     let html = std::fs::read_to_string(mc.join("report.html")).unwrap();
     for needle in ["Wilson", "Empirical CDFs", "<svg", "Worst runs", "p99"] {

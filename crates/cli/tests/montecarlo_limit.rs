@@ -5,7 +5,7 @@ use std::path::Path;
 
 mod common;
 
-use common::{hexadob, stderr, stdout};
+use common::{folder_with, hexadob, montecarlo, stderr, stdout};
 
 /// Case-3 hover shortened to 0.4 s (bound from 0.2 s), failing on an
 /// ultimate bound above 0.01 deg.
@@ -21,23 +21,14 @@ fn write_scenario(dir: &Path) {
 
 #[test]
 fn a_search_writes_limit_json_whose_bracket_straddles_the_target() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
-    let out = hexadob(
+    let limit = ["--find-limit", "disturbance.sine[0].amplitude"];
+    let out = montecarlo(
         dir,
-        &[
-            "montecarlo",
-            "s.toml",
-            "--runs",
-            "3",
-            "--find-limit",
-            "disturbance.sine[0].amplitude",
-            "--target-failure",
-            "0.5",
-            "--out",
-            "lim",
-        ],
+        "3",
+        &[&limit[..], &["--target-failure", "0.5"]].concat(),
+        "lim",
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let line = stdout(&out);
@@ -75,9 +66,8 @@ fn a_search_writes_limit_json_whose_bracket_straddles_the_target() {
 
 #[test]
 fn bad_fields_and_targets_exit_2_naming_them_and_write_nothing() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = folder_with(write_scenario);
     let dir = tmp.path();
-    write_scenario(dir);
     for (extra, needle) in [
         (
             &["--find-limit", "name", "--target-failure", "0.1"][..],

@@ -61,3 +61,18 @@ pub fn assert_code(out: &Output, code: i32) {
 pub fn assert_ok(out: &Output) {
     assert_code(out, 0);
 }
+
+/// A temporary folder with `s.toml` written into it by `write_scenario`.
+pub fn folder_with(write_scenario: fn(&Path)) -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().unwrap();
+    write_scenario(tmp.path());
+    tmp
+}
+
+/// Runs `hexadob montecarlo s.toml --runs RUNS [extra…] --out OUT` in `dir`.
+pub fn montecarlo(dir: &Path, runs: &str, extra: &[&str], out: &str) -> Output {
+    let mut args = vec!["montecarlo", "s.toml", "--runs", runs];
+    args.extend(extra);
+    args.extend(["--out", out]);
+    hexadob(dir, &args)
+}
