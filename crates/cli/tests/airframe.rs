@@ -8,22 +8,9 @@ mod common;
 
 use common::{hexadob, stderr, stdout};
 
-// Geometry lines of PX4-Autopilot's ROMFS/px4fmu_common/init.d/airframes/4001_quad_x
-// (https://github.com/PX4/PX4-Autopilot), Copyright (c) PX4 Development Team, BSD-3-Clause.
-const QUAD_X: &str = "\
-. ${R}etc/init.d/rc.mc_defaults
-param set-default CA_ROTOR_COUNT 4
-param set-default CA_ROTOR0_PX 0.15
-param set-default CA_ROTOR0_PY 0.15
-param set-default CA_ROTOR1_PX -0.15
-param set-default CA_ROTOR1_PY -0.15
-param set-default CA_ROTOR2_PX 0.15
-param set-default CA_ROTOR2_PY -0.15
-param set-default CA_ROTOR2_KM -0.05
-param set-default CA_ROTOR3_PX -0.15
-param set-default CA_ROTOR3_PY 0.15
-param set-default CA_ROTOR3_KM -0.05
-";
+// PX4-Autopilot's 4001_quad_x airframe script, geometry lines (its licence:
+// crates/sim/tests/data/px4/README.md).
+const QUAD_X: &str = include_str!("../../sim/tests/data/px4/4001_quad_x");
 
 fn write(dir: &Path, name: &str, text: &str) {
     std::fs::write(dir.join(name), text).unwrap();

@@ -9,63 +9,13 @@ use hexadob_sim::vehicle::VehicleParams;
 use hexadob_sim::Scenario;
 use nalgebra::Matrix6xX;
 
-// The geometry lines below are copied from PX4-Autopilot
+// The geometry lines of data/px4/ are copied from PX4-Autopilot
 // (https://github.com/PX4/PX4-Autopilot, ROMFS/px4fmu_common/init.d/airframes/
 // 4001_quad_x and 6001_hexa_x), Copyright (c) PX4 Development Team,
-// BSD-3-Clause licence.
-const PX4_4001_QUAD_X: &str = "\
-#!/bin/sh
-#
-# @name Generic Quadcopter
-#
-# @type Quadrotor x
-# @class Copter
-#
-. ${R}etc/init.d/rc.mc_defaults
+// BSD-3-Clause licence (data/px4/README.md).
+const PX4_4001_QUAD_X: &str = include_str!("data/px4/4001_quad_x");
 
-param set-default CA_ROTOR_COUNT 4
-param set-default CA_ROTOR0_PX 0.15
-param set-default CA_ROTOR0_PY 0.15
-param set-default CA_ROTOR1_PX -0.15
-param set-default CA_ROTOR1_PY -0.15
-param set-default CA_ROTOR2_PX 0.15
-param set-default CA_ROTOR2_PY -0.15
-param set-default CA_ROTOR2_KM -0.05
-param set-default CA_ROTOR3_PX -0.15
-param set-default CA_ROTOR3_PY 0.15
-param set-default CA_ROTOR3_KM -0.05
-";
-
-const PX4_6001_HEXA_X: &str = "\
-#!/bin/sh
-#
-# @name Generic Hexarotor x geometry
-#
-# @type Hexarotor x
-# @class Copter
-#
-. ${R}etc/init.d/rc.mc_defaults
-
-# MAV_TYPE_HEXAROTOR 13
-param set-default MAV_TYPE 13
-
-param set-default CA_ROTOR_COUNT 6
-param set-default CA_ROTOR0_PX 0.0
-param set-default CA_ROTOR0_PY 0.5
-param set-default CA_ROTOR0_KM -0.05
-param set-default CA_ROTOR1_PX 0.0
-param set-default CA_ROTOR1_PY -0.5
-param set-default CA_ROTOR2_PX 0.43
-param set-default CA_ROTOR2_PY -0.25
-param set-default CA_ROTOR2_KM -0.05
-param set-default CA_ROTOR3_PX -0.43
-param set-default CA_ROTOR3_PY 0.25
-param set-default CA_ROTOR4_PX 0.43
-param set-default CA_ROTOR4_PY 0.25
-param set-default CA_ROTOR5_PX -0.43
-param set-default CA_ROTOR5_PY -0.25
-param set-default CA_ROTOR5_KM -0.05
-";
+const PX4_6001_HEXA_X: &str = include_str!("data/px4/6001_hexa_x");
 
 /// E of thrust-up rotors at (x, y) with CT and KM, by hand: column
 /// [−CT·y, CT·x, CT·KM, 0, 0, −CT].
