@@ -8,7 +8,7 @@
 //! | [`trace_buffer`] | a run's recorded samples as its figures need them, in bounded memory |
 //! | [`run_figures`] | the figures of one run (attitude, errors, inputs, disturbance, rotors) |
 //! | [`reproduce`] | the report of `hexadob reproduce`: section 5 beside the paper's claims |
-//! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table) |
+//! | [`terminal`] | plain-text summaries for a terminal (a run's metrics table, a failure-boundary search's line) |
 //! | [`airframe_summary`] | what `hexadob airframe` prints: a PX4 geometry's effectiveness matrix and `[airframe]` section |
 //! | [`campaign`] | the report of a Monte Carlo campaign: failures, quantiles, CDFs, the worst runs with their replay scenarios |
 //! | [`folder`] | the file layer: output folders written atomically with their manifest, capped input reads |

@@ -1,6 +1,10 @@
-//! Plain-text summaries of run metrics for a terminal (the caller prints them).
+//! Plain-text summaries for a terminal (the caller prints them): a run's
+//! metrics table, a campaign's counts, the line of a failure-boundary search.
 
 use hexadob_sim::Metrics;
+use hexadob_study::limit::{LimitOutcome, LimitPoint, LimitSearch};
+use hexadob_study::montecarlo::CampaignSummary;
+use hexadob_study::montecarlo_json::range_end;
 use std::fmt::Write as _;
 
 /// `x` with about four significant digits: fixed notation for
@@ -66,6 +70,78 @@ pub fn summary_table(metrics: &Metrics) -> String {
     out
 }
 
+/// A campaign's counts for a terminal: runs, failures with the failure
+/// probability and its 95 % Wilson interval, divergences, wall time and
+/// vehicle steps per second.
+pub fn campaign_line(summary: &CampaignSummary) -> String {
+    let p = summary.failure_probability.map_or("-".to_owned(), sig4);
+    let wilson = summary.failure_wilson_95.map_or(String::new(), |w| {
+        format!(" [{}, {}]", sig4(w.low), sig4(w.high))
+    });
+    format!(
+        "{} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s",
+        summary.runs,
+        summary.failures,
+        summary.diverged,
+        sig4(summary.wall_time_s),
+        sig4(summary.vehicle_steps_per_s),
+    )
+}
+
+/// `x (p = p̂ [low, high])` of a point.
+fn rate(p: &LimitPoint) -> String {
+    format!(
+        "{} (p = {} [{}, {}])",
+        sig4(p.x),
+        sig4(p.failure_probability),
+        sig4(p.wilson_95.low),
+        sig4(p.wilson_95.high)
+    )
+}
+
+/// The terminal line of a failure-boundary search: the crossing found (or
+/// why there is none), each end as `x (p = p̂ [low, high])`, and its cost.
+pub fn limit_line(search: &LimitSearch) -> String {
+    let s = &search.settings;
+    let kind = search.kind.name();
+    let found = match &search.outcome {
+        LimitOutcome::Bracketed {
+            safe,
+            failing,
+            converged,
+        } => format!(
+            "the failure rate crosses {} between {kind} {} (safe) and {} (failing), 95 % Wilson{}",
+            s.target_failure,
+            rate(safe),
+            rate(failing),
+            if *converged {
+                ""
+            } else {
+                "; not converged: the evaluations were spent"
+            }
+        ),
+        LimitOutcome::NeverFails { last, end } => format!(
+            "no crossing of {}: below it up to {kind} {} ({})",
+            s.target_failure,
+            rate(last),
+            range_end(end)
+        ),
+        LimitOutcome::AlwaysFails { last, end } => format!(
+            "no crossing of {}: above it down to {kind} {} ({})",
+            s.target_failure,
+            rate(last),
+            range_end(end)
+        ),
+    };
+    format!(
+        "{}: {found}; {} evaluations of {} runs in {} s",
+        s.field,
+        search.evaluations.len(),
+        s.runs,
+        sig4(search.wall_time_s)
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -90,5 +166,43 @@ mod tests {
         let theta = t.lines().find(|l| l.starts_with("theta")).unwrap();
         assert!(theta.contains("0.2500"), "{t}");
         assert!(t.contains("steps 500"), "{t}");
+    }
+
+    #[test]
+    fn a_campaign_line_gives_the_counts_and_the_wilson_interval() {
+        use hexadob_sim::stats::Interval;
+        use hexadob_study::montecarlo::{CampaignSettings, Shard};
+        let summary = CampaignSummary {
+            settings: CampaignSettings {
+                runs: 40,
+                seed: 1,
+                shard: Shard::WHOLE,
+            },
+            runs: 40,
+            failures: 2,
+            diverged: 1,
+            failure_probability: Some(0.05),
+            failure_wilson_95: Some(Interval {
+                low: 0.01384,
+                high: 0.1650,
+            }),
+            metrics: Vec::new(),
+            vehicle_steps: 8000,
+            wall_time_s: 0.5,
+            vehicle_steps_per_s: 16000.0,
+            scenario_sha256: String::new(),
+            version: "0",
+        };
+        assert_eq!(
+            campaign_line(&summary),
+            "40 runs, 2 failed (p = 0.05000 [0.01384, 0.1650], 95 % Wilson), 1 diverged; \
+             0.5000 s, 16000 vehicle steps/s"
+        );
+        let none = CampaignSummary {
+            failure_probability: None,
+            failure_wilson_95: None,
+            ..summary
+        };
+        assert!(campaign_line(&none).contains("(p = -, 95 % Wilson)"));
     }
 }

@@ -19,26 +19,19 @@
 //! **Memory.** One row group ([`hexadob_study::campaign_table::ROW_GROUP_RUNS`] rows, about
 //! 200 kB) per shard: [`MAX_SHARDS`] shards at most, 200 MB at that cap.
 
-use super::campaign_report;
-use super::runs_table::{self, RunsWriter};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use anyhow::Context as _;
 use clap::Args;
-use hexadob_report::folder::input::{read_capped, read_text_capped, SCENARIO_TOML_MAX_BYTES};
-use hexadob_sim::Scenario;
+use hexadob_report::folder::campaign_files::{
+    open_parquet, read_metrics, read_shard_scenario, read_shard_summary, write_report, RunsWriter,
+};
 use hexadob_study::montecarlo::{CampaignSettings, CampaignTally, Shard};
 use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_merge::{
     check_shards, MergeError, MergedRows, ShardInfo, ShardTable, MAX_SHARDS,
 };
 use std::path::{Path, PathBuf};
-
-/// Largest `summary.json` read: 1 MiB.
-const SUMMARY_MAX_BYTES: u64 = 1 << 20;
-
-/// Largest series file copied from a shard's `series/`.
-const SERIES_MAX_BYTES: u64 = hexadob_report::folder::input::SERIES_CSV_MAX_BYTES;
 
 /// Arguments of `hexadob merge`.
 #[derive(Debug, Args)]
@@ -58,46 +51,8 @@ pub struct MergeArgs {
 
 /// Reads and checks `dir/summary.json`.
 fn read_info(dir: &Path) -> anyhow::Result<ShardInfo> {
-    let path = dir.join("summary.json");
-    let text = read_text_capped(&path, SUMMARY_MAX_BYTES).map_err(|e| {
-        bad_input(format!(
-            "{}: not a Monte Carlo folder: cannot read summary.json: {e}",
-            dir.display()
-        ))
-    })?;
+    let text = read_shard_summary(dir).map_err(bad_input)?;
     ShardInfo::from_summary(dir, &text).map_err(bad_input_error)
-}
-
-/// The first shard's scenario (its `scenario.toml`) and the series files it
-/// names, relative to the folder, with their bytes.
-type ScenarioFiles = (Scenario, String, Vec<(String, Vec<u8>)>);
-
-fn read_scenario(dir: &Path) -> anyhow::Result<ScenarioFiles> {
-    let path = dir.join("scenario.toml");
-    let text = read_text_capped(&path, SCENARIO_TOML_MAX_BYTES)
-        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-    let scenario = Scenario::from_toml_str(&text)
-        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-    let mut copies: Vec<(String, Vec<u8>)> = Vec::new();
-    for spec in &scenario.disturbance.series {
-        let rel = spec.file.clone();
-        if copies.iter().any(|(r, _)| *r == rel) {
-            continue;
-        }
-        let plain = Path::new(&rel)
-            .components()
-            .all(|c| matches!(c, std::path::Component::Normal(_)));
-        if !plain {
-            return Err(bad_input(format!(
-                "{}: series file {rel:?} is not inside the folder",
-                path.display()
-            )));
-        }
-        let bytes = read_capped(&dir.join(&rel), SERIES_MAX_BYTES)
-            .map_err(|e| bad_input(format!("{}: {e}", dir.join(&rel).display())))?;
-        copies.push((rel, bytes));
-    }
-    Ok((scenario, text, copies))
 }
 
 /// Runs `hexadob merge`.
@@ -124,13 +79,13 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let infos = check_shards(infos).map_err(bad_input_error)?;
     let first = &infos[0];
-    let (scenario, scenario_text, copies) = read_scenario(&first.dir)?;
+    let (scenario, scenario_text, copies) = read_shard_scenario(&first.dir).map_err(bad_input)?;
     let columns = first.dispersed.clone();
     let tables = infos
         .iter()
         .map(|s| {
             let path = s.dir.join("runs.parquet");
-            match runs_table::open_parquet(&path, &columns) {
+            match open_parquet(&path, &columns) {
                 Ok(reader) => Ok(ShardTable { path, reader }),
                 Err(source) => Err(bad_input_error(MergeError::Table { path, source })),
             }
@@ -163,7 +118,7 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
             &settings,
             first.scenario_sha256.clone(),
             wall_time_s,
-            |visit| runs_table::read_metrics(&table, &columns, visit),
+            |visit| read_metrics(&table, &columns, visit),
         )
         .with_context(|| format!("cannot read {}", table.display()))?;
     let json = summary_json(&summary, &first.scenario, &columns)
@@ -171,7 +126,15 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
         .with_context(cannot_write)?;
     out.write_and_commit(
         &[("summary.json", &json), ("scenario.toml", &scenario_text)],
-        |dir| campaign_report::write(dir, &summary, &scenario, &first.scenario, &columns),
+        |dir| {
+            Ok(write_report(
+                dir,
+                &summary,
+                &scenario,
+                &first.scenario,
+                &columns,
+            )?)
+        },
         &copies,
         &cannot_write,
     )?;

@@ -2,12 +2,10 @@
 
 pub mod airframe;
 pub mod bench;
-pub mod campaign_report;
 pub mod design;
 pub mod lqr;
 pub mod merge;
 pub mod montecarlo;
 pub mod presets;
 pub mod reproduce;
-pub mod runs_table;
 pub mod simulate;

@@ -2,24 +2,25 @@
 //! [--shard I/N] --out DIR [--force]`: a Monte Carlo campaign of a scenario's
 //! `[[dispersion]]`s (issue 13), run on all cores by
 //! [`hexadob_study::montecarlo`], written as `runs.parquet` and `runs.csv`
-//! (one row per run, streamed in run-index order; [`super::runs_table`]),
-//! `summary.json`, `report.html` with `replay/` ([`super::campaign_report`])
+//! (one row per run, streamed in run-index order), `summary.json`,
+//! `report.html` with `replay/`
+//! ([`hexadob_report::folder::campaign_files`])
 //! and `scenario.toml`. With `--find-limit FIELD --target-failure P` it
 //! searches the failure boundary instead ([`limit`]) and writes `limit.json`
 //! and `scenario.toml`.
 
 mod limit;
 
-use super::campaign_report;
-use super::runs_table::{self, RunsWriter, TableRow};
 use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
-use hexadob_report::terminal::sig4;
+use hexadob_report::folder::campaign_files::{read_metrics, write_report, RunsWriter};
+use hexadob_report::terminal::campaign_line;
 use hexadob_sim::monte_carlo::MonteCarlo;
+use hexadob_study::campaign_table::TableRow;
 use hexadob_study::montecarlo::{run_campaign, CampaignError, CampaignSettings, Shard};
 use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_env;
@@ -170,7 +171,7 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     table.finish().with_context(cannot_write)?;
     let table = dir.join("runs.parquet");
     let summary = run
-        .summarize(|visit| runs_table::read_metrics(&table, &columns, visit))
+        .summarize(|visit| read_metrics(&table, &columns, visit))
         .with_context(|| format!("cannot read {}", table.display()))?;
 
     let (scenario, copies) = loaded.for_run_folder();
@@ -180,27 +181,27 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let toml = encode_scenario(&scenario).with_context(cannot_write)?;
     out.write_and_commit(
         &[("summary.json", &json), ("scenario.toml", &toml)],
-        |dir| campaign_report::write(dir, &summary, &scenario, &loaded.display_name, &columns),
+        |dir| {
+            Ok(write_report(
+                dir,
+                &summary,
+                &scenario,
+                &loaded.display_name,
+                &columns,
+            )?)
+        },
         &copies,
         &cannot_write,
     )?;
 
-    let p = summary.failure_probability.map_or("-".to_owned(), sig4);
-    let wilson = summary.failure_wilson_95.map_or(String::new(), |w| {
-        format!(" [{}, {}]", sig4(w.low), sig4(w.high))
-    });
     print_summary(
         &args.out,
         &format!(
-            "{} ({}){}: {} runs, {} failed (p = {p}{wilson}, 95 % Wilson), {} diverged; {} s, {} vehicle steps/s; wrote {}: runs.parquet, runs.csv, summary.json, report.html, cdf.svg, cdf.png, scenario.toml\n",
+            "{} ({}){}: {}; wrote {}: runs.parquet, runs.csv, summary.json, report.html, cdf.svg, cdf.png, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
             shard_source.note(&shard),
-            summary.runs,
-            summary.failures,
-            summary.diverged,
-            sig4(summary.wall_time_s),
-            sig4(summary.vehicle_steps_per_s),
+            campaign_line(&summary),
             args.out.display(),
         ),
     )

@@ -12,12 +12,14 @@
 //! | [`atomic`] | one file written atomically (temporary sibling, then rename) |
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
+//! | [`campaign_files`] | a Monte Carlo campaign's `runs.csv` and `runs.parquet` written together and read back, and its report's files |
 //! | [`input`] | input files read with a size cap |
 //! | [`scenario_files`] | a command's scenario with its series files read, and the copies a run folder keeps |
 //!
 //! Nothing here prints; errors carry their sources.
 
 pub mod atomic;
+pub mod campaign_files;
 pub mod figure_files;
 pub mod input;
 pub mod manifest;

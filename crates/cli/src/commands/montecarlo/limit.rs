@@ -10,11 +10,9 @@ use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
 use crate::scenario_source::sim_error;
 use anyhow::Context as _;
-use hexadob_report::terminal::sig4;
-use hexadob_study::limit::{
-    find_limit, LimitError, LimitOutcome, LimitPoint, LimitSearch, LimitSettings,
-};
-use hexadob_study::montecarlo_json::{limit_json, range_end};
+use hexadob_report::terminal::limit_line;
+use hexadob_study::limit::{find_limit, LimitError, LimitSettings};
+use hexadob_study::montecarlo_json::limit_json;
 
 /// Parses `LOW:HIGH`.
 pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
@@ -27,59 +25,6 @@ pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
             .map_err(|_| format!("the {what} end {s:?} is not a number"))
     };
     Ok((number(a, "low")?, number(b, "high")?))
-}
-
-/// `x (p = p̂ [low, high])` of a point.
-fn rate(p: &LimitPoint) -> String {
-    format!(
-        "{} (p = {} [{}, {}])",
-        sig4(p.x),
-        sig4(p.failure_probability),
-        sig4(p.wilson_95.low),
-        sig4(p.wilson_95.high)
-    )
-}
-
-/// The terminal line of a search.
-fn summary_line(search: &LimitSearch) -> String {
-    let s = &search.settings;
-    let kind = search.kind.name();
-    let found = match &search.outcome {
-        LimitOutcome::Bracketed {
-            safe,
-            failing,
-            converged,
-        } => format!(
-            "the failure rate crosses {} between {kind} {} (safe) and {} (failing), 95 % Wilson{}",
-            s.target_failure,
-            rate(safe),
-            rate(failing),
-            if *converged {
-                ""
-            } else {
-                "; not converged: the evaluations were spent"
-            }
-        ),
-        LimitOutcome::NeverFails { last, end } => format!(
-            "no crossing of {}: below it up to {kind} {} ({})",
-            s.target_failure,
-            rate(last),
-            range_end(end)
-        ),
-        LimitOutcome::AlwaysFails { last, end } => format!(
-            "no crossing of {}: above it down to {kind} {} ({})",
-            s.target_failure,
-            rate(last),
-            range_end(end)
-        ),
-    };
-    format!(
-        "{}: {found}; {} evaluations of {} runs in {} s",
-        s.field,
-        search.evaluations.len(),
-        s.runs,
-        sig4(search.wall_time_s)
-    )
 }
 
 fn limit_error(e: LimitError, origin: &str) -> anyhow::Error {
@@ -147,7 +92,7 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
             "{} ({}): {}; wrote {}: limit.json, scenario.toml\n",
             loaded.display_name,
             loaded.origin,
-            summary_line(&search),
+            limit_line(&search),
             args.out.display()
         ),
     )
