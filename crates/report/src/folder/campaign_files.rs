@@ -13,12 +13,11 @@
 //! runs and up to eight times more for the CDFs, which keep no per-run value.
 
 use super::figure_files::{write_figure, WriteFigureError};
-use super::input::{
-    read_capped, read_text_capped, ReadError, SCENARIO_TOML_MAX_BYTES, SERIES_CSV_MAX_BYTES,
-};
+use super::input::{read_capped, read_text_capped, ReadError, SERIES_CSV_MAX_BYTES};
+use super::scenario_files::{read_scenario_file, ScenarioFileError};
 use crate::campaign::{CampaignCdfs, CampaignReportError, CampaignRows};
 use hexadob_sim::monte_carlo::RowMetrics;
-use hexadob_sim::{Scenario, SimError};
+use hexadob_sim::Scenario;
 use hexadob_study::campaign_table::{
     csv_record, header, ParquetRuns, ParquetRunsReader, TableError, TableRow,
 };
@@ -237,7 +236,10 @@ pub enum ShardFolderError {
         #[source]
         source: ReadError,
     },
-    /// `scenario.toml` or a series file it names cannot be read.
+    /// `scenario.toml` cannot be read or is not a valid scenario.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioFileError),
+    /// A series file `scenario.toml` names cannot be read.
     #[error("{}: {source}", path.display())]
     Read {
         /// The file.
@@ -245,15 +247,6 @@ pub enum ShardFolderError {
         /// Why.
         #[source]
         source: ReadError,
-    },
-    /// `scenario.toml` is not a valid scenario.
-    #[error("{}: {source}", path.display())]
-    Scenario {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: Box<SimError>,
     },
     /// A series file outside the folder.
     #[error("{}: series file {file:?} is not inside the folder", path.display())]
@@ -283,16 +276,7 @@ pub type ShardScenario = (Scenario, String, Vec<(String, Vec<u8>)>);
 /// inside the folder, and is read once.
 pub fn read_shard_scenario(dir: &Path) -> Result<ShardScenario, ShardFolderError> {
     let path = dir.join("scenario.toml");
-    let text = read_text_capped(&path, SCENARIO_TOML_MAX_BYTES).map_err(|source| {
-        ShardFolderError::Read {
-            path: path.clone(),
-            source,
-        }
-    })?;
-    let scenario = Scenario::from_toml_str(&text).map_err(|source| ShardFolderError::Scenario {
-        path: path.clone(),
-        source: Box::new(source),
-    })?;
+    let (scenario, text) = read_scenario_file(&path)?;
     let mut copies: Vec<(String, Vec<u8>)> = Vec::new();
     for spec in &scenario.disturbance.series {
         let rel = spec.file.clone();

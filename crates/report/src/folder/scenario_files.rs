@@ -129,17 +129,7 @@ impl ScenarioFiles {
     /// The scenario file at `path`, its series files resolved relative to its
     /// directory.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioFileError> {
-        let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES).map_err(|source| {
-            ScenarioFileError::ReadScenario {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-        let scenario =
-            Scenario::from_toml_str(&text).map_err(|source| ScenarioFileError::Scenario {
-                path: path.to_owned(),
-                source: Box::new(source),
-            })?;
+        let (scenario, _) = read_scenario_file(path)?;
         let base = path.parent().unwrap_or(Path::new(""));
         let stem = path
             .file_stem()
@@ -214,6 +204,22 @@ impl ScenarioFiles {
         }
         (scenario, copies)
     }
+}
+
+/// The scenario file at `path`, parsed and validated, and its text.
+pub fn read_scenario_file(path: &Path) -> Result<(Scenario, String), ScenarioFileError> {
+    let text = read_text_capped(path, SCENARIO_TOML_MAX_BYTES).map_err(|source| {
+        ScenarioFileError::ReadScenario {
+            path: path.to_owned(),
+            source,
+        }
+    })?;
+    let scenario =
+        Scenario::from_toml_str(&text).map_err(|source| ScenarioFileError::Scenario {
+            path: path.to_owned(),
+            source: Box::new(source),
+        })?;
+    Ok((scenario, text))
 }
 
 /// Reads and parses every `[[disturbance.series]]` file, relative to `base`
