@@ -48,7 +48,7 @@
 use crate::controller::{ControllerSettings, FeedbackLaw};
 use crate::envelope::TRIG_MAX;
 use crate::error::SettingsError;
-use crate::mixer::{Mixer, ROTORS};
+use crate::mixer::Mixer;
 use crate::{Discretization, Real};
 use nalgebra::Vector3;
 
@@ -93,9 +93,9 @@ fn fits_positive<T: Real>(x: f64) -> bool {
 
 /// Derives the limits of the step from validated settings (and the mixer built
 /// from them), refusing settings that would overflow in use.
-pub(crate) fn build<T: Real>(
-    s: &ControllerSettings<T>,
-    mixer: Option<&Mixer<T>>,
+pub(crate) fn build<T: Real, const N: usize>(
+    s: &ControllerSettings<T, N>,
+    mixer: Option<&Mixer<T, N>>,
 ) -> Result<StepLimits<T>, SettingsError> {
     let env = &s.envelope;
     let a = env.max_abs_angle_rad.to_f64();
@@ -212,8 +212,8 @@ pub(crate) fn build<T: Real>(
             let pinv_max = pinv
                 .iter()
                 .fold(0.0_f64, |acc, x| acc.max(x.to_f64().abs()));
-            let n_min = (0..ROTORS).fold(f64::INFINITY, |acc, i| acc.min(pinv[(i, 0)].to_f64()));
-            let rotors = ROTORS as f64;
+            let n_min = (0..N).fold(f64::INFINITY, |acc, i| acc.min(pinv[(i, 0)].to_f64()));
+            let rotors = N as f64;
             if !(fits::<T>(hi * rotors * m_max) && fits::<T>(4.0 * rotors * hi / n_min)) {
                 return Err(SettingsError::new(
                     "mixer.speed_max_rad_s",

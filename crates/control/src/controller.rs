@@ -84,7 +84,7 @@ pub enum ObserverStart {
 
 /// Everything the controller needs, with documented defaults.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControllerSettings<T: Real> {
+pub struct ControllerSettings<T: Real, const N: usize = ROTORS> {
     /// The feedback law (LQR gain or PID gains).
     pub law: FeedbackLaw<T>,
     /// The disturbance observer (eqs. 28–34).
@@ -103,7 +103,12 @@ pub struct ControllerSettings<T: Real> {
     pub prefilter_time_constant_s: Option<Vector3<T>>,
     /// The rotor mixer; `None` for ideal actuation (u reaches the vehicle as
     /// commanded, as in the paper). Default `None`.
-    pub mixer: Option<(RotorGeometry<T>, MixerLimits<T>)>,
+    pub mixer: Option<(RotorGeometry<T, N>, MixerLimits<T>)>,
+    /// The mixer's matrix M (4×N, eqs. 8 and 10) when the airframe is given
+    /// by its effectiveness rather than by a [`RotorGeometry`]
+    /// ([`Mixer::from_effectiveness`]; the geometry in `mixer` is then not
+    /// used, only its limits). Default `None`: M of the geometry.
+    pub mixer_effectiveness: Option<SMatrix<T, 4, N>>,
     /// The samples the controller accepts: its design rate and the ranges of
     /// h, angles and rates ([`crate::envelope`]). Default
     /// [`InputEnvelope::at_rate_hz`]`(1000)`.
@@ -119,7 +124,7 @@ pub struct ControllerSettings<T: Real> {
     pub max_abs_u: Vector3<T>,
 }
 
-impl<T: Real> ControllerSettings<T> {
+impl<T: Real> ControllerSettings<T, ROTORS> {
     /// The paper's controller (Table 2 bandwidths g = (1, 2, 5) rad/s, RK4
     /// observer, prefilter τ = 1 s, ideal actuation) for a given V^N and LQR gain K.
     pub fn hexarotor_default(v_nominal: Vector3<T>, k: SMatrix<T, 3, 9>) -> Self {
@@ -137,18 +142,50 @@ impl<T: Real> ControllerSettings<T> {
             pitch_guard_rad: T::lit(80f64.to_radians()),
             prefilter_time_constant_s: Some(Vector3::repeat(T::one())),
             mixer: None,
+            mixer_effectiveness: None,
             envelope: InputEnvelope::at_rate_hz(T::lit(1000.0)),
             max_abs_u: Vector3::repeat(T::lit(1e12)),
         }
     }
 
+    /// The same settings for an airframe of N rotors: its mixer's matrix M
+    /// (4×N) and rotor limits; every other setting as `self`.
+    pub fn with_rotors<const N: usize>(
+        &self,
+        effectiveness: SMatrix<T, 4, N>,
+        limits: MixerLimits<T>,
+    ) -> ControllerSettings<T, N> {
+        ControllerSettings {
+            law: self.law,
+            observer: self.observer,
+            observer_start: self.observer_start,
+            integral_limit_rad_s: self.integral_limit_rad_s,
+            freeze_integral_on_saturation: self.freeze_integral_on_saturation,
+            pitch_guard_rad: self.pitch_guard_rad,
+            prefilter_time_constant_s: self.prefilter_time_constant_s,
+            mixer: Some((
+                RotorGeometry {
+                    angle_rad: [T::zero(); N],
+                    arm_ratio: [T::one(); N],
+                    spin: [T::one(); N],
+                },
+                limits,
+            )),
+            mixer_effectiveness: Some(effectiveness),
+            envelope: self.envelope,
+            max_abs_u: self.max_abs_u,
+        }
+    }
+}
+
+impl<T: Real, const N: usize> ControllerSettings<T, N> {
     /// Checks every setting, including that none would overflow in use
     /// inside the envelope ([`crate::bounds`]); the error names the field.
     pub fn validate(&self) -> Result<(), SettingsError> {
         self.build().map(|_| ())
     }
 
-    fn build(&self) -> Result<Parts<T>, SettingsError> {
+    fn build(&self) -> Result<Parts<T, N>, SettingsError> {
         let law = match self.law {
             FeedbackLaw::Lqr(k) => Law::Lqr(LqrGain::new(k)?),
             FeedbackLaw::Pid(g) => Law::Pid(PidLaw::new(g)?),
@@ -161,9 +198,10 @@ impl<T: Real> ControllerSettings<T> {
             Some(tau) => Some(Prefilter::new(tau)?),
             None => None,
         };
-        let mixer = match &self.mixer {
-            Some((geometry, limits)) => Some(Mixer::new(geometry, *limits)?),
-            None => None,
+        let mixer = match (&self.mixer, &self.mixer_effectiveness) {
+            (Some((_, limits)), Some(m)) => Some(Mixer::from_effectiveness(*m, *limits)?),
+            (Some((geometry, limits)), None) => Some(Mixer::new(geometry, *limits)?),
+            (None, _) => None,
         };
         let limits = crate::bounds::build(self, mixer.as_ref())?;
         observer.set_limits(limits.delta_max, limits.q1_max);
@@ -195,12 +233,12 @@ impl<T: Real> Law<T> {
     }
 }
 
-struct Parts<T: Real> {
+struct Parts<T: Real, const N: usize> {
     law: Law<T>,
     observer: DisturbanceObserver<T>,
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
-    mixer: Option<Mixer<T>>,
+    mixer: Option<Mixer<T, N>>,
     envelope: Envelope<T>,
     limits: StepLimits<T>,
 }
@@ -303,7 +341,7 @@ pub struct Flags {
     /// x3 at its anti-windup limit on some axis.
     pub integral_clamped: bool,
     /// Bit i: rotor i+1's unconstrained demand was outside its limits.
-    pub saturated_rotors: u8,
+    pub saturated_rotors: u16,
     /// The mixer moved the collective away from u_T.
     pub thrust_limited: bool,
     /// The yaw input was reduced: by the mixer, or clipped at `max_abs_u`.
@@ -348,7 +386,7 @@ impl Flags {
 
 /// The output of one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Command<T: Real> {
+pub struct Command<T: Real, const N: usize = ROTORS> {
     /// u = u_LQR + u_dist (eq. 18) as requested, clipped to ±`max_abs_u`, rad²/s².
     pub u: Vector3<T>,
     /// u_LQR = −K·x (eq. 22) (or the PID output).
@@ -362,7 +400,7 @@ pub struct Command<T: Real> {
     /// Rotor speeds squared ω_i² from the mixer, rad²/s² (eqs. 8–10
     /// inverted); all zero with ideal actuation, where no rotor is modelled
     /// (a [`Mixer`] allocates (u_T, u) when the numbers are wanted).
-    pub omega_sq: [T; ROTORS],
+    pub omega_sq: [T; N],
     /// Δ̂ = G(s)·Δ = −u_dist (eq. 30), in the units of u, within its
     /// anti-windup bound; tracked even with the compensation disabled.
     pub delta_hat: Vector3<T>,
@@ -374,16 +412,16 @@ pub struct Command<T: Real> {
     pub flags: Flags,
 }
 
-impl<T: Real> Command<T> {
+impl<T: Real, const N: usize> Command<T, N> {
     /// The safe idle (see the module documentation), flagged `safe_idle`.
-    fn safe_idle(mixer: Option<&Mixer<T>>) -> Self {
+    fn safe_idle(mixer: Option<&Mixer<T, N>>) -> Self {
         let z = Vector3::zeros();
         let (u_applied, u_t, omega_sq) = match mixer {
             Some(m) => {
                 let a = m.idle();
                 (a.u, a.u_t, a.omega_sq)
             }
-            None => (z, T::zero(), [T::zero(); ROTORS]),
+            None => (z, T::zero(), [T::zero(); N]),
         };
         Self {
             u: z,
@@ -411,23 +449,23 @@ impl<T: Real> Command<T> {
 /// its prefilter and mixer. No allocation, no panics; `Copy`, so a flight
 /// computer can keep a backup of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AttitudeController<T: Real> {
-    settings: ControllerSettings<T>,
+pub struct AttitudeController<T: Real, const N: usize = ROTORS> {
+    settings: ControllerSettings<T, N>,
     law: Law<T>,
     observer: DisturbanceObserver<T>,
     assembler: ErrorStateAssembler<T>,
     prefilter: Option<Prefilter<T>>,
-    mixer: Option<Mixer<T>>,
+    mixer: Option<Mixer<T, N>>,
     envelope: Envelope<T>,
     limits: StepLimits<T>,
     started: bool,
-    last: Command<T>,
+    last: Command<T, N>,
 }
 
-impl<T: Real> AttitudeController<T> {
+impl<T: Real, const N: usize> AttitudeController<T, N> {
     /// Builds the controller, validating every setting (and refusing those
     /// that would overflow in use, see [`crate::bounds`]).
-    pub fn new(settings: ControllerSettings<T>) -> Result<Self, SettingsError> {
+    pub fn new(settings: ControllerSettings<T, N>) -> Result<Self, SettingsError> {
         let parts = settings.build()?;
         let last = Command::safe_idle(parts.mixer.as_ref());
         Ok(Self {
@@ -445,7 +483,7 @@ impl<T: Real> AttitudeController<T> {
     }
 
     /// The settings in use.
-    pub fn settings(&self) -> &ControllerSettings<T> {
+    pub fn settings(&self) -> &ControllerSettings<T, N> {
         &self.settings
     }
 
@@ -455,7 +493,7 @@ impl<T: Real> AttitudeController<T> {
     }
 
     /// The mixer, when rotors are modelled.
-    pub fn mixer(&self) -> Option<&Mixer<T>> {
+    pub fn mixer(&self) -> Option<&Mixer<T, N>> {
         self.mixer.as_ref()
     }
 
@@ -504,7 +542,7 @@ impl<T: Real> AttitudeController<T> {
         measurement: &Measurement<T>,
         reference: &Reference<T>,
         dt_s: T,
-    ) -> &Command<T> {
+    ) -> &Command<T, N> {
         let attitude = measurement.attitude.resolve();
         let omega = measurement.omega_b_rad_s;
         let env = &self.envelope;
@@ -601,7 +639,7 @@ impl<T: Real> AttitudeController<T> {
                 flags.roll_pitch_limited |= a.roll_pitch_limited;
                 (a.u, a.u_t, a.omega_sq)
             }
-            None => (u, u_t_request, [T::zero(); ROTORS]),
+            None => (u, u_t_request, [T::zero(); N]),
         };
 
         // 7. Observer (eqs. 31-32) and integral, with what reached the actuators.
@@ -641,7 +679,7 @@ impl<T: Real> AttitudeController<T> {
         omega: &Vector3<T>,
         reference: &Reference<T>,
         dt_ok: bool,
-    ) -> &Command<T> {
+    ) -> &Command<T, N> {
         let finite =
             attitude.is_finite() && omega.iter().all(|x| x.is_finite()) && reference.is_finite();
         let flags = &mut self.last.flags;
@@ -652,7 +690,7 @@ impl<T: Real> AttitudeController<T> {
     }
 
     /// The command of the last step (the held one after an invalid input).
-    pub fn last_command(&self) -> &Command<T> {
+    pub fn last_command(&self) -> &Command<T, N> {
         &self.last
     }
 }

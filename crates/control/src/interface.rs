@@ -143,7 +143,7 @@ pub struct Delivered<T: Real> {
 
 impl<T: Real> Delivered<T> {
     /// Reads the delivered input off a mixer allocation.
-    pub fn from_allocation(allocation: &Allocation<T>) -> Self {
+    pub fn from_allocation<const N: usize>(allocation: &Allocation<T, N>) -> Self {
         Self { u: allocation.u }
     }
 }
@@ -366,7 +366,7 @@ pub(crate) fn admit<T: Real, S>(
     }
 }
 
-impl<T: Real> FlightController<T> for AttitudeController<T> {
+impl<T: Real, const N: usize> FlightController<T> for AttitudeController<T, N> {
     fn name(&self) -> &'static str {
         if self.settings().observer.enabled {
             "lqr+dob"

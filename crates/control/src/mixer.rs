@@ -6,7 +6,7 @@
 //! at angle α_i from the body x-axis, with arm ρ_i·d and spin s_i = ±1,
 //!
 //! ```text
-//! [u_T; u_φ; u_θ; u_ψ] = M·ω²,  M_{·,i} = [1; ρ_i·sin α_i; ρ_i·cos α_i; s_i]   (4×6)
+//! [u_T; u_φ; u_θ; u_ψ] = M·ω²,  M_{·,i} = [1; ρ_i·sin α_i; ρ_i·cos α_i; s_i]   (4×N)
 //! ```
 //!
 //! The hexarotor of eq. 9 ([`RotorGeometry::hexarotor_eq9`]) has α = (−30°,
@@ -14,6 +14,18 @@
 //! reproduces eq. 10 row by row: rotors 2 and 5 on the y-axis carry the full
 //! arm in roll and none in pitch; rotors 1, 3, 4, 6 have d/2 in roll and
 //! d·√3/2 in pitch. [`effectiveness`] is a pure function of the geometry.
+//!
+//! ## Any number of rotors
+//! The mixer is generic over the rotor count N (a const parameter, 4 ≤ N ≤
+//! [`MAX_ROTORS`], checked when the program is compiled; the default is the
+//! paper's [`ROTORS`] = 6) and takes its matrix M either from a
+//! [`RotorGeometry`] ([`Mixer::new`]) or directly ([`Mixer::from_effectiveness`]):
+//! a simulator or a flight stack computes M from the airframe's 6×N
+//! effectiveness (thrust and moments per rotor), normalising the moment rows
+//! by the nominal d·b, d·b, k of eq. 11 so that J⁻¹τ = V·u still holds, and
+//! the collective row by b so that u_T stays Σ ω² for rotors pushing up with
+//! the nominal b. M must have full rank in thrust, roll, pitch and yaw, tested
+//! on its singular values ([`rank_test`]).
 //!
 //! ## Allocation
 //! The minimum-norm solution of M·ω² = v is ω² = M⁺·v with M⁺ = Mᵀ(MMᵀ)⁻¹. It
@@ -35,29 +47,48 @@
 //! The feasibility of a torque vector t is linear in the scale: c exists iff
 //! maxᵢ (ω_min² − tᵢ)/nᵢ ≤ minⱼ (ω_max² − tⱼ)/nⱼ, i.e. one linear inequality
 //! per rotor pair, so every scale factor above is found in closed form from
-//! 36 pairs, without iteration. The rotors whose plain pseudo-inverse demand
+//! the N² pairs (36 for six rotors), without iteration. The rotors whose plain pseudo-inverse demand
 //! fell outside the limits are reported as a bit mask.
 
 use crate::error::SettingsError;
 use crate::Real;
-use nalgebra::{Matrix4, SMatrix, Vector3, Vector4};
+use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector3, Vector4};
 
-/// Number of rotors.
+/// Number of rotors of the paper's hexarotor (eq. 9): the default rotor count N.
 pub const ROTORS: usize = 6;
+
+/// The most rotors a mixer may have (PX4 allows 12 too); the rotor bit masks are `u16`.
+pub const MAX_ROTORS: usize = 12;
+
+/// The fewest rotors a mixer may have: four independent inputs need four rotors.
+pub const MIN_ROTORS: usize = 4;
+
+/// Singular values of M below this fraction of the largest count as zero in
+/// [`rank_test`] (a rank-deficient M, to rounding).
+pub const RANK_TOLERANCE: f64 = 1e-6;
+
+/// The largest condition number σ_max/σ_min of M (rows scaled to unit norm,
+/// see [`rank_test`]) a mixer accepts: beyond it the
+/// pseudo-inverse amplifies a small torque request into rotor speeds a
+/// thousand times larger than a well-conditioned airframe needs (the
+/// near-singular inversion of a hexarotor with a pair of rotors stopped, which
+/// gave PX4 ~50x roll gains, has a condition number in the hundreds to
+/// thousands). The paper's hexarotor has 1.
+pub const MAX_CONDITION_NUMBER: f64 = 1e3;
 
 /// Rotor layout: angle of each arm from the body x-axis, arm length as a
 /// fraction of d, and spin direction (the sign of its yaw contribution).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RotorGeometry<T: Real> {
+pub struct RotorGeometry<T: Real, const N: usize = ROTORS> {
     /// α_i, rad.
-    pub angle_rad: [T; ROTORS],
+    pub angle_rad: [T; N],
     /// ρ_i: arm length of rotor i over d (1 for a regular hexarotor).
-    pub arm_ratio: [T; ROTORS],
+    pub arm_ratio: [T; N],
     /// s_i: +1 or −1, sign of the reaction torque Q_i in the yaw row of eq. 9.
-    pub spin: [T; ROTORS],
+    pub spin: [T; N],
 }
 
-impl<T: Real> RotorGeometry<T> {
+impl<T: Real> RotorGeometry<T, ROTORS> {
     /// The layout of eq. 9 / eq. 10.
     pub fn hexarotor_eq9() -> Self {
         let deg = |x: f64| T::lit(x.to_radians());
@@ -83,10 +114,10 @@ impl<T: Real> RotorGeometry<T> {
     }
 }
 
-/// Eqs. 8 and 10: the effectiveness matrix M (4×6) mapping ω² to (u_T, u_φ, u_θ, u_ψ).
-pub fn effectiveness<T: Real>(geometry: &RotorGeometry<T>) -> SMatrix<T, 4, ROTORS> {
-    let mut m = SMatrix::<T, 4, ROTORS>::zeros();
-    for i in 0..ROTORS {
+/// Eqs. 8 and 10: the effectiveness matrix M (4×N) mapping ω² to (u_T, u_φ, u_θ, u_ψ).
+pub fn effectiveness<T: Real, const N: usize>(geometry: &RotorGeometry<T, N>) -> SMatrix<T, 4, N> {
+    let mut m = SMatrix::<T, 4, N>::zeros();
+    for i in 0..N {
         let (s, c) = geometry.angle_rad[i].sin_cos();
         m[(0, i)] = T::one();
         m[(1, i)] = geometry.arm_ratio[i] * s;
@@ -94,6 +125,76 @@ pub fn effectiveness<T: Real>(geometry: &RotorGeometry<T>) -> SMatrix<T, 4, ROTO
         m[(3, i)] = geometry.spin[i];
     }
     m
+}
+
+/// The rank and conditioning of an effectiveness matrix M (4×N), from the
+/// singular values σ₁ ≥ … ≥ σ₄ of M with its rows scaled to unit norm (the
+/// square roots of the eigenvalues of D·M·Mᵀ·D, D = diag(1/‖row_i‖)): how
+/// independent thrust, roll, pitch and yaw are, whatever their units. The
+/// paper's hexarotor, whose rows are orthogonal, has σ = (1, 1, 1, 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RankTest<T: Real> {
+    /// The number of σ_i above [`RANK_TOLERANCE`]·σ₁ (4: thrust, roll, pitch
+    /// and yaw are independent).
+    pub rank: usize,
+    /// σ₁/σ₄ (+∞ when σ₄ = 0, NaN when M is not finite).
+    pub condition_number: T,
+}
+
+impl<T: Real> RankTest<T> {
+    /// Whether M is usable by a mixer: rank 4 and a condition number at most
+    /// [`MAX_CONDITION_NUMBER`].
+    pub fn is_full(&self) -> bool {
+        self.rank == 4 && self.condition_number <= T::lit(MAX_CONDITION_NUMBER)
+    }
+}
+
+/// The rank test of M: singular values from the symmetric eigenproblem of
+/// M·Mᵀ (4×4, at most 64 sweeps; a matrix whose eigenvalues do not converge
+/// reports rank 0 and a NaN condition number).
+pub fn rank_test<T: Real, const N: usize>(m: &SMatrix<T, 4, N>) -> RankTest<T> {
+    let fail = RankTest {
+        rank: 0,
+        condition_number: T::zero() / T::zero(),
+    };
+    if !m.iter().all(|x| x.is_finite()) {
+        return fail;
+    }
+    // Rows scaled to unit norm: the test is of the axes' independence, not of
+    // their units (a zero row is an axis the rotors cannot reach at all).
+    let mut scaled = *m;
+    for r in 0..4 {
+        let norm = m.row(r).norm();
+        if norm > T::zero() {
+            scaled.row_mut(r).unscale_mut(norm);
+        }
+    }
+    let mmt: Matrix4<T> = scaled * scaled.transpose();
+    let Some(eig) = SymmetricEigen::try_new(mmt, T::default_epsilon(), 64) else {
+        return fail;
+    };
+    let (mut top, mut bottom) = (T::zero(), T::max_value().unwrap_or_else(T::one));
+    for l in eig.eigenvalues.iter() {
+        let sigma = if *l > T::zero() { l.sqrt() } else { T::zero() };
+        if sigma > top {
+            top = sigma;
+        }
+        if sigma < bottom {
+            bottom = sigma;
+        }
+    }
+    let rank = eig
+        .eigenvalues
+        .iter()
+        .filter(|l| {
+            let sigma = if **l > T::zero() { l.sqrt() } else { T::zero() };
+            top > T::zero() && sigma > T::lit(RANK_TOLERANCE) * top
+        })
+        .count();
+    RankTest {
+        rank,
+        condition_number: top / bottom,
+    }
 }
 
 /// Rotor speed limits.
@@ -143,20 +244,20 @@ impl<T: Real> MixerLimits<T> {
 }
 
 /// Requested collectives are clipped to ±this times ω_max² (twice the most the
-/// six rotors give).
+/// six rotors of eq. 9 give); with N rotors, 2·N·max_i M_0i.
 const COLLECTIVE_CAP: f64 = 2.0 * ROTORS as f64;
 
 /// The outcome of one allocation. Never an error: limits are enforced and reported.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Allocation<T: Real> {
+pub struct Allocation<T: Real, const N: usize = ROTORS> {
     /// Commanded ω_i², rad²/s², inside [ω_min², ω_max²].
-    pub omega_sq: [T; ROTORS],
+    pub omega_sq: [T; N],
     /// u_T that these rotor speeds produce (eq. 8).
     pub u_t: T,
     /// u that these rotor speeds produce (eq. 10): the input that reaches the vehicle.
     pub u: Vector3<T>,
     /// Bit i set: rotor i+1's unconstrained demand lay outside its limits.
-    pub saturated_rotors: u8,
+    pub saturated_rotors: u16,
     /// The collective was moved away from the requested u_T.
     pub thrust_limited: bool,
     /// The yaw input was reduced.
@@ -167,27 +268,37 @@ pub struct Allocation<T: Real> {
 
 /// Minimum-norm allocation with torque-priority desaturation.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Mixer<T: Real> {
-    m: SMatrix<T, 4, ROTORS>,
-    /// M⁺ (6×4).
-    m_pinv: SMatrix<T, ROTORS, 4>,
+pub struct Mixer<T: Real, const N: usize = ROTORS> {
+    m: SMatrix<T, 4, N>,
+    /// M⁺ (N×4).
+    m_pinv: SMatrix<T, N, 4>,
     limits: MixerLimits<T>,
     omega_sq_min: T,
     omega_sq_max: T,
-    /// Requested collectives are clipped to ±this (2·6·ω_max², twice the most
-    /// the rotors give) before allocating, so no product in it can overflow.
+    /// Requested collectives are clipped to ±this (2·N·max_i M_0i·ω_max², twice
+    /// the most the rotors give) before allocating, so no product in it can overflow.
     u_t_cap: T,
     /// The largest |u_i| the rotors produce on each axis (see [`Mixer::authority`]).
     authority: Vector3<T>,
 }
 
-impl<T: Real> Mixer<T> {
+impl<T: Real, const N: usize> Mixer<T, N> {
+    /// Refuses, when the program is compiled, a rotor count outside
+    /// [`MIN_ROTORS`]..=[`MAX_ROTORS`].
+    const ROTOR_COUNT: () = assert!(
+        N >= MIN_ROTORS && N <= MAX_ROTORS,
+        "a mixer has 4 to 12 rotors (MIN_ROTORS..=MAX_ROTORS)"
+    );
+
     /// Builds the mixer from a geometry and limits. Fails if the layout cannot
     /// produce all four of (u_T, u_φ, u_θ, u_ψ) independently, or if the
     /// collective direction does not load every rotor positively.
-    pub fn new(geometry: &RotorGeometry<T>, limits: MixerLimits<T>) -> Result<Self, SettingsError> {
+    pub fn new(
+        geometry: &RotorGeometry<T, N>,
+        limits: MixerLimits<T>,
+    ) -> Result<Self, SettingsError> {
         limits.validate()?;
-        for i in 0..ROTORS {
+        for i in 0..N {
             if !(geometry.angle_rad[i].is_finite()
                 && geometry.arm_ratio[i].is_finite()
                 && geometry.arm_ratio[i] > T::zero())
@@ -206,7 +317,29 @@ impl<T: Real> Mixer<T> {
                 ));
             }
         }
-        let m = effectiveness(geometry);
+        Self::from_effectiveness(effectiveness(geometry), limits)
+    }
+
+    /// Builds the mixer from its matrix M (4×N, rows u_T, u_φ, u_θ, u_ψ of
+    /// eqs. 8 and 10 per ω_i²) and limits. Fails if M is not finite, if its
+    /// rank in thrust, roll, pitch and yaw is below 4 or its condition number
+    /// above [`MAX_CONDITION_NUMBER`] ([`rank_test`] gives both numbers), or
+    /// if the collective direction does not load every rotor positively.
+    pub fn from_effectiveness(
+        m: SMatrix<T, 4, N>,
+        limits: MixerLimits<T>,
+    ) -> Result<Self, SettingsError> {
+        let () = Self::ROTOR_COUNT;
+        limits.validate()?;
+        for (i, x) in m.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(SettingsError::at(
+                    "mixer.effectiveness",
+                    i,
+                    "must be finite (column-major index)",
+                ));
+            }
+        }
         let mmt: Matrix4<T> = m * m.transpose();
         let inv = mmt.try_inverse().ok_or(SettingsError::new(
             "mixer.geometry",
@@ -221,7 +354,14 @@ impl<T: Real> Mixer<T> {
                 "cannot produce thrust, roll, pitch and yaw independently (M has rank < 4)",
             ));
         }
-        for i in 0..ROTORS {
+        if !rank_test(&m).is_full() {
+            return Err(SettingsError::new(
+                "mixer.geometry",
+                "is too close to losing thrust, roll, pitch or yaw: the condition number of M \
+                 exceeds 1000 (MAX_CONDITION_NUMBER)",
+            ));
+        }
+        for i in 0..N {
             if !(m_pinv[(i, 0)] > T::zero()) {
                 return Err(SettingsError::at(
                     "mixer.geometry",
@@ -235,7 +375,7 @@ impl<T: Real> Mixer<T> {
         let mut authority = Vector3::zeros();
         for axis in 0..3 {
             let (mut most, mut least) = (T::zero(), T::zero());
-            for i in 0..ROTORS {
+            for i in 0..N {
                 let (a, b) = (m[(axis + 1, i)] * lo, m[(axis + 1, i)] * hi);
                 most += if a > b { a } else { b };
                 least += if a < b { a } else { b };
@@ -248,13 +388,30 @@ impl<T: Real> Mixer<T> {
                 "the torque authority (arm ratios times ω_max², eq. 10) overflows the scalar type",
             ));
         }
+        // 2·N·max_i |M_0i| (12 for eq. 9: six rotors, a row of ones).
+        let mut row_max = T::zero();
+        for i in 0..N {
+            let x = m[(0, i)].abs();
+            if x > row_max {
+                row_max = x;
+            }
+        }
+        // Exactly 12·ω_max² for eq. 9 (the product with 1 is exact).
+        let u_t_cap = T::lit(2.0 * N as f64) * row_max * hi;
+        if !u_t_cap.is_finite() {
+            return Err(SettingsError::new(
+                "mixer.speed_max_rad_s",
+                "is too large for the scalar type: 2·N·ω_max² (times the largest collective \
+                 coefficient) must be finite",
+            ));
+        }
         Ok(Self {
             m,
             m_pinv,
             limits,
             omega_sq_min: lo,
             omega_sq_max: hi,
-            u_t_cap: T::lit(COLLECTIVE_CAP) * hi,
+            u_t_cap,
             authority,
         })
     }
@@ -271,17 +428,17 @@ impl<T: Real> Mixer<T> {
     /// The safe idle: the least collective the rotors can give with zero
     /// torque, i.e. [`Mixer::allocate`] of (u_T = 0, u = 0): every rotor at
     /// ω_min for a symmetric layout such as eq. 9 (spinning, not stopped).
-    pub fn idle(&self) -> Allocation<T> {
+    pub fn idle(&self) -> Allocation<T, N> {
         self.allocate(T::zero(), &Vector3::zeros())
     }
 
-    /// The effectiveness matrix M (4×6).
-    pub fn effectiveness(&self) -> &SMatrix<T, 4, ROTORS> {
+    /// The effectiveness matrix M (4×N).
+    pub fn effectiveness(&self) -> &SMatrix<T, 4, N> {
         &self.m
     }
 
-    /// The pseudo-inverse M⁺ (6×4).
-    pub fn pseudo_inverse(&self) -> &SMatrix<T, ROTORS, 4> {
+    /// The pseudo-inverse M⁺ (N×4).
+    pub fn pseudo_inverse(&self) -> &SMatrix<T, N, 4> {
         &self.m_pinv
     }
 
@@ -291,35 +448,35 @@ impl<T: Real> Mixer<T> {
     }
 
     /// Eqs. 8 and 10, forward: (u_T, u) produced by rotor speeds squared.
-    pub fn forward(&self, omega_sq: &[T; ROTORS]) -> (T, Vector3<T>) {
-        let w = SMatrix::<T, ROTORS, 1>::from_column_slice(omega_sq);
+    pub fn forward(&self, omega_sq: &[T; N]) -> (T, Vector3<T>) {
+        let w = SMatrix::<T, N, 1>::from_column_slice(omega_sq);
         let v = self.m * w;
         (v[0], Vector3::new(v[1], v[2], v[3]))
     }
 
     /// The plain minimum-norm allocation ω² = M⁺·(u_T, u), without limits.
-    pub fn unconstrained(&self, u_t: T, u: &Vector3<T>) -> [T; ROTORS] {
+    pub fn unconstrained(&self, u_t: T, u: &Vector3<T>) -> [T; N] {
         let w = self.m_pinv * Vector4::new(u_t, u[0], u[1], u[2]);
-        let mut out = [T::zero(); ROTORS];
+        let mut out = [T::zero(); N];
         out.copy_from_slice(w.as_slice());
         out
     }
 
     /// Allocates (u_T, u) to the rotors within the limits, torques first.
     /// Non-finite inputs are treated as zero; a collective beyond ±12·ω_max²
-    /// (twice what the rotors give) as that bound.
-    pub fn allocate(&self, u_t: T, u: &Vector3<T>) -> Allocation<T> {
+    /// (twice what six rotors give; 2·N·max_i M_0i·ω_max² with N) as that bound.
+    pub fn allocate(&self, u_t: T, u: &Vector3<T>) -> Allocation<T, N> {
         let finite = |x: T| if x.is_finite() { x } else { T::zero() };
         let u_t = crate::envelope::clip(finite(u_t), self.u_t_cap);
         let u = u.map(finite);
         let lo = self.omega_sq_min;
         let hi = self.omega_sq_max;
 
-        let mut n = [T::zero(); ROTORS];
-        let mut rp = [T::zero(); ROTORS];
-        let mut yaw = [T::zero(); ROTORS];
-        let mut saturated_rotors = 0u8;
-        for i in 0..ROTORS {
+        let mut n = [T::zero(); N];
+        let mut rp = [T::zero(); N];
+        let mut yaw = [T::zero(); N];
+        let mut saturated_rotors = 0u16;
+        for i in 0..N {
             n[i] = self.m_pinv[(i, 0)];
             rp[i] = self.m_pinv[(i, 1)] * u[0] + self.m_pinv[(i, 2)] * u[1];
             yaw[i] = self.m_pinv[(i, 3)] * u[2];
@@ -341,11 +498,11 @@ impl<T: Real> Mixer<T> {
             } else {
                 alpha = T::zero();
                 roll_pitch_limited = true;
-                beta = largest_feasible_scale(&[T::zero(); ROTORS], &rp, &n, lo, hi);
+                beta = largest_feasible_scale(&[T::zero(); N], &rp, &n, lo, hi);
             }
         }
-        let mut t = [T::zero(); ROTORS];
-        for i in 0..ROTORS {
+        let mut t = [T::zero(); N];
+        for i in 0..N {
             t[i] = beta * rp[i] + alpha * yaw[i];
         }
         let (c_min, c_max) = collective_interval(&t, &n, lo, hi);
@@ -361,8 +518,8 @@ impl<T: Real> Mixer<T> {
         let tol = T::default_epsilon() * T::lit(64.0) * (hi + u_t.abs());
         let thrust_limited = (c - u_t).abs() > tol;
 
-        let mut omega_sq = [T::zero(); ROTORS];
-        for i in 0..ROTORS {
+        let mut omega_sq = [T::zero(); N];
+        for i in 0..N {
             let w = t[i] + c * n[i];
             omega_sq[i] = if w < lo {
                 lo
@@ -385,9 +542,9 @@ impl<T: Real> Mixer<T> {
     }
 }
 
-fn add<T: Real>(a: &[T; ROTORS], b: &[T; ROTORS]) -> [T; ROTORS] {
+fn add<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> [T; N] {
     let mut out = *a;
-    for i in 0..ROTORS {
+    for i in 0..N {
         out[i] += b[i];
     }
     out
@@ -395,10 +552,10 @@ fn add<T: Real>(a: &[T; ROTORS], b: &[T; ROTORS]) -> [T; ROTORS] {
 
 /// The interval of collectives c for which lo ≤ tᵢ + c·nᵢ ≤ hi on every rotor
 /// (empty when c_min > c_max).
-fn collective_interval<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) -> (T, T) {
+fn collective_interval<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, hi: T) -> (T, T) {
     let mut c_min = -T::max_value().unwrap_or_else(T::one);
     let mut c_max = T::max_value().unwrap_or_else(T::one);
-    for i in 0..ROTORS {
+    for i in 0..N {
         let a = (lo - t[i]) / n[i];
         let b = (hi - t[i]) / n[i];
         if a > c_min {
@@ -411,7 +568,7 @@ fn collective_interval<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) 
     (c_min, c_max)
 }
 
-fn feasible<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) -> bool {
+fn feasible<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, hi: T) -> bool {
     let (c_min, c_max) = collective_interval(t, n, lo, hi);
     c_min <= c_max
 }
@@ -421,26 +578,26 @@ fn feasible<T: Real>(t: &[T; ROTORS], n: &[T; ROTORS], lo: T, hi: T) -> bool {
 /// Feasibility is the set of pair conditions
 /// (lo − baseᵢ − s·dirᵢ)/nᵢ ≤ (hi − baseⱼ − s·dirⱼ)/nⱼ for all i, j,
 /// i.e. s·(dirⱼ/nⱼ − dirᵢ/nᵢ) ≤ (hi − baseⱼ)/nⱼ − (lo − baseᵢ)/nᵢ.
-fn largest_feasible_scale<T: Real>(
-    base: &[T; ROTORS],
-    dir: &[T; ROTORS],
-    n: &[T; ROTORS],
+fn largest_feasible_scale<T: Real, const N: usize>(
+    base: &[T; N],
+    dir: &[T; N],
+    n: &[T; N],
     lo: T,
     hi: T,
 ) -> T {
     // Per-rotor terms, divided once: the pair loop then only subtracts.
-    let mut slope_of = [T::zero(); ROTORS];
-    let mut room_hi = [T::zero(); ROTORS];
-    let mut room_lo = [T::zero(); ROTORS];
-    for i in 0..ROTORS {
+    let mut slope_of = [T::zero(); N];
+    let mut room_hi = [T::zero(); N];
+    let mut room_lo = [T::zero(); N];
+    for i in 0..N {
         let inv = T::one() / n[i];
         slope_of[i] = dir[i] * inv;
         room_hi[i] = (hi - base[i]) * inv;
         room_lo[i] = (lo - base[i]) * inv;
     }
     let mut s = T::one();
-    for i in 0..ROTORS {
-        for j in 0..ROTORS {
+    for i in 0..N {
+        for j in 0..N {
             let slope = slope_of[j] - slope_of[i];
             if slope > T::zero() {
                 let room = room_hi[j] - room_lo[i];
@@ -564,5 +721,89 @@ mod tests {
         )
         .unwrap_err();
         assert_eq!(e.field, "mixer.speed_max_rad_s");
+    }
+
+    fn quad_x() -> RotorGeometry<f64, 4> {
+        // PX4's quad-X order: 45+, -135+, -45-, 135-.
+        RotorGeometry {
+            angle_rad: [45f64, -135.0, -45.0, 135.0].map(f64::to_radians),
+            arm_ratio: [1.0; 4],
+            spin: [1.0, 1.0, -1.0, -1.0],
+        }
+    }
+
+    fn limits() -> MixerLimits<f64> {
+        MixerLimits {
+            speed_min_rad_s: 1000.0,
+            speed_max_rad_s: 4000.0,
+        }
+    }
+
+    #[test]
+    fn a_quadrotor_mixer_has_the_closed_form_pseudo_inverse() {
+        // Rows of M are orthogonal with squared norms (4, 2, 2, 4).
+        let mx = Mixer::new(&quad_x(), limits()).unwrap();
+        let m = *mx.effectiveness();
+        let d = Matrix4::from_diagonal(&Vector4::new(0.25, 0.5, 0.5, 0.25));
+        assert!((mx.pseudo_inverse() - m.transpose() * d).abs().max() < 1e-14);
+        // The same matrix given directly builds the same mixer.
+        assert_eq!(Mixer::from_effectiveness(m, limits()).unwrap(), mx);
+        // Hover: a quarter of the collective on each rotor.
+        let a = mx.allocate(4.0 * 2500.0_f64.powi(2), &Vector3::zeros());
+        for w in a.omega_sq {
+            assert!((w - 2500.0_f64.powi(2)).abs() < 1e-6, "{a:?}");
+        }
+        // Roll authority: two rotors each side at sin 45°, one side at ω_max,
+        // the other at ω_min: 2·sin 45°·(ω_max² − ω_min²).
+        let h = 0.5_f64.sqrt();
+        let span = 4000.0_f64.powi(2) - 1000.0_f64.powi(2);
+        assert!((mx.authority()[0] - 2.0 * h * span).abs() < 1e-6 * span);
+    }
+
+    #[test]
+    fn an_octorotor_saturates_and_reports_rotors_beyond_the_eighth_bit() {
+        let g = RotorGeometry::<f64, 8> {
+            angle_rad: core::array::from_fn(|i| (22.5 + 45.0 * i as f64).to_radians()),
+            arm_ratio: [1.0; 8],
+            spin: core::array::from_fn(|i| if i % 2 == 0 { 1.0 } else { -1.0 }),
+        };
+        let mx = Mixer::new(&g, limits()).unwrap();
+        // Far beyond the top: every rotor's demand is out of range, bits 0..8.
+        let a = mx.allocate(1.0e9, &Vector3::zeros());
+        assert_eq!(a.saturated_rotors, 0xff);
+        assert!(a.thrust_limited);
+        assert!((a.u_t - 8.0 * 4000.0_f64.powi(2)).abs() < 1.0);
+        let t = rank_test(mx.effectiveness());
+        assert_eq!(t.rank, 4);
+        assert!((t.condition_number - 1.0).abs() < 1e-9, "{t:?}");
+    }
+
+    #[test]
+    fn the_rank_test_counts_the_independent_axes() {
+        let t = rank_test(&effectiveness(&RotorGeometry::<f64>::hexarotor_eq9()));
+        assert_eq!(t.rank, 4);
+        assert!((t.condition_number - 1.0).abs() < 1e-12, "{t:?}");
+        // A quad whose rotors all spin one way has no yaw: rank 3.
+        let mut g = quad_x();
+        g.spin = [1.0; 4];
+        let t = rank_test(&effectiveness(&g));
+        assert_eq!(t.rank, 3, "{t:?}");
+        assert!(!t.is_full());
+        let e = Mixer::new(&g, limits()).unwrap_err();
+        assert_eq!(e.field, "mixer.geometry");
+        // Rows nearly parallel: full rank but beyond MAX_CONDITION_NUMBER.
+        let mut m = effectiveness(&quad_x());
+        let roll = m.row(1).into_owned();
+        m.set_row(2, &(roll + m.row(2) * 1e-5));
+        let t = rank_test(&m);
+        assert_eq!(t.rank, 4, "{t:?}");
+        assert!(t.condition_number > MAX_CONDITION_NUMBER, "{t:?}");
+        let e = Mixer::from_effectiveness(m, limits()).unwrap_err();
+        assert!(e.reason.contains("condition number"), "{e}");
+        // Not finite: named by its entry.
+        let mut m = effectiveness(&quad_x());
+        m[(3, 2)] = f64::NAN;
+        let e = Mixer::from_effectiveness(m, limits()).unwrap_err();
+        assert_eq!((e.field, e.index), ("mixer.effectiveness", Some(11)));
     }
 }
