@@ -65,9 +65,10 @@
 //! the loss of the lower rotor in the upper one's wake is not modelled.
 
 use hexadob_control::mixer::ROTORS;
+use hexadob_control::mixer::{rank_test, MAX_CONDITION_NUMBER, RANK_TOLERANCE};
 use hexadob_control::RotorGeometry;
 use hexadob_design::error::Num;
-use nalgebra::{Matrix6xX, Vector3};
+use nalgebra::{Matrix4xX, Matrix6xX, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_positive, SimError};
@@ -524,6 +525,77 @@ pub fn rotor_moments_b_nm(e: &Matrix6xX<f64>, omega_sq_rad2_s2: &[f64]) -> Vecto
     tau
 }
 
+/// The rotor counts the simulator flies (the flight code's mixer takes any
+/// 4 to 12; each count the simulator runs is one more build of its loop).
+pub const FLOWN_ROTOR_COUNTS: [usize; 3] = [4, 6, 8];
+
+/// The flight controller's mixer matrix M (4×N, eqs. 8 and 10) of an
+/// airframe: its effectiveness E ([`effectiveness`]) normalised by the nominal
+/// `vehicle` so that J⁻¹·τ = V·u with V of eq. 11 from the vehicle's d, b, k:
+///
+/// ```text
+/// M_0i = −E[5, i]/b    (u_T = Σ ω² for rotors pushing up with the nominal b)
+/// M_1i =  E[0, i]/(d·b),  M_2i = E[1, i]/(d·b),  M_3i = E[2, i]/k
+/// ```
+///
+/// For the paper's hexarotor this is eq. 10 (to rounding). Refuses an airframe
+/// whose rotor count the simulator does not fly ([`FLOWN_ROTOR_COUNTS`]) and
+/// one whose M is not of full rank in thrust, roll, pitch and yaw, with the
+/// rank and the condition number in the message (the test of
+/// `hexadob_control::mixer::rank_test`: singular values of M with unit rows,
+/// rank below [`RANK_TOLERANCE`]·σ₁, condition number at most
+/// [`MAX_CONDITION_NUMBER`]).
+pub fn flight_mixer_effectiveness(
+    settings: &AirframeSettings,
+    vehicle: &VehicleParams,
+) -> Result<Matrix4xX<f64>, SimError> {
+    let rotors = settings.rotors(vehicle);
+    let n = rotors.len();
+    if !FLOWN_ROTOR_COUNTS.contains(&n) {
+        return Err(SimError::invalid(
+            "airframe",
+            format!(
+                "has {n} rotors: the simulator flies airframes of 4, 6 or 8 rotors (the flight                  code's mixer takes 4 to 12)"
+            ),
+        ));
+    }
+    let e = effectiveness(&rotors);
+    let b = vehicle.thrust_coeff_n_s2;
+    let db = vehicle.arm_m * b;
+    let k = vehicle.torque_coeff_nm_s2;
+    let mut m = Matrix4xX::zeros(n);
+    for i in 0..n {
+        m[(0, i)] = -e[(5, i)] / b;
+        m[(1, i)] = e[(0, i)] / db;
+        m[(2, i)] = e[(1, i)] / db;
+        m[(3, i)] = e[(2, i)] / k;
+    }
+    let test = match n {
+        4 => rank_test(&nalgebra::SMatrix::<f64, 4, 4>::from_column_slice(
+            m.as_slice(),
+        )),
+        6 => rank_test(&nalgebra::SMatrix::<f64, 4, 6>::from_column_slice(
+            m.as_slice(),
+        )),
+        _ => rank_test(&nalgebra::SMatrix::<f64, 4, 8>::from_column_slice(
+            m.as_slice(),
+        )),
+    };
+    if !test.is_full() {
+        return Err(SimError::invalid(
+            "airframe",
+            format!(
+                "cannot produce thrust, roll, pitch and yaw independently: its mixer matrix has                  rank {} of 4 and condition number {} (rows scaled to unit norm; the flight                  controller needs rank 4, singular values above {} of the largest, and a                  condition number of at most {})",
+                test.rank,
+                Num(test.condition_number),
+                Num(RANK_TOLERANCE),
+                Num(MAX_CONDITION_NUMBER)
+            ),
+        ));
+    }
+    Ok(m)
+}
+
 /// Relative tolerance of the checks of [`flight_mixer_geometry`]: 0.1 %, so
 /// that coefficients written to four significant digits (as data sheets and
 /// the paper's Table 1 give them) match the `[vehicle]`'s; the mixer then
@@ -531,8 +603,9 @@ pub fn rotor_moments_b_nm(e: &Matrix6xX<f64>, omega_sq_rad2_s2: &[f64]) -> Vecto
 /// airframe's own numbers — a model error of at most that size.
 pub const MIXER_MATCH_TOLERANCE: f64 = 1e-3;
 
-/// The flight controller's mixer geometry (eq. 10's M, [`RotorGeometry`]) of
-/// six rotors, normalised by the nominal `vehicle` so that V·M·ω² = J⁻¹·τ:
+/// The flight controller's mixer geometry (eq. 10's M as a [`RotorGeometry`])
+/// of six rotors — the six-rotor parametrisation of slice 1, kept for
+/// comparison; the simulator flies [`flight_mixer_effectiveness`] — normalised by the nominal `vehicle` so that V·M·ω² = J⁻¹·τ:
 /// rotor i's roll and pitch levers are E[0, i]/(d·b) = ρ_i·sin α_i and
 /// E[1, i]/(d·b) = ρ_i·cos α_i, its spin s_i = E[2, i]/k, with V of eq. 11
 /// from the vehicle's d, b, k.

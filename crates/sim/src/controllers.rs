@@ -12,7 +12,7 @@ use crate::scenario::{
     ActuatorModel, ControllerKind, ObserverStartName, Precision, ReferenceKind, Scenario,
 };
 use hexadob_control::{
-    AttitudeController, ControllerSettings, FeedbackLaw, InputEnvelope, MixerLimits,
+    AttitudeController, ControllerSettings, FeedbackLaw, InputEnvelope, Mixer, MixerLimits,
     ObserverSettings, ObserverStart, PidGains, Real, RotorGeometry,
 };
 use hexadob_design::error::Num;
@@ -21,7 +21,7 @@ use hexadob_design::lqr::{attitude_model, design_attitude_lqr, InputUnits};
 use hexadob_design::riccati::CareSettings;
 use hexadob_design::robustness::{delta_g, DeltaG, L1Settings};
 use hexadob_design::DesignError;
-use nalgebra::{Complex, DMatrix, SMatrix, Vector3};
+use nalgebra::{Complex, DMatrix, Matrix4xX, SMatrix, Vector3};
 
 /// The scenario's design: the gain the controller flies with, how it was
 /// obtained, and the closed loop it gives on the nominal model. Built once
@@ -113,49 +113,79 @@ impl ControllerDesign {
     }
 }
 
-/// The flight controller in the scenario's precision.
+/// The flight controller in the scenario's precision, for the airframe's
+/// rotor count (six unless `[airframe]` says otherwise).
 #[derive(Debug, Clone)]
 pub enum FlightController {
-    /// Double precision.
+    /// Double precision, six rotors.
     F64(Box<AttitudeController<f64>>),
-    /// Single precision, as on a microcontroller.
+    /// Single precision, as on a microcontroller, six rotors.
     F32(Box<AttitudeController<f32>>),
+    /// Double precision, four rotors.
+    F64Quad(Box<AttitudeController<f64, 4>>),
+    /// Single precision, four rotors.
+    F32Quad(Box<AttitudeController<f32, 4>>),
+    /// Double precision, eight rotors.
+    F64Octa(Box<AttitudeController<f64, 8>>),
+    /// Single precision, eight rotors.
+    F32Octa(Box<AttitudeController<f32, 8>>),
 }
 
-/// The mixer's rotor layout: eq. 9's hexarotor, or the scenario's `[airframe]`
-/// normalised by the nominal vehicle ([`crate::airframe::flight_mixer_geometry`]).
-fn mixer_geometry(scenario: &Scenario) -> Result<RotorGeometry<f64>, SimError> {
+/// The mixer's matrix of the scenario's `[airframe]` normalised by the nominal
+/// vehicle ([`crate::airframe::flight_mixer_effectiveness`]); `None` without
+/// `[airframe]` (eq. 9's hexarotor, built from its geometry).
+fn mixer_matrix(scenario: &Scenario) -> Result<Option<Matrix4xX<f64>>, SimError> {
     match &scenario.airframe {
-        None => Ok(RotorGeometry::hexarotor_eq9()),
-        Some(airframe) => crate::airframe::flight_mixer_geometry(airframe, &scenario.vehicle),
+        None => Ok(None),
+        Some(airframe) => {
+            crate::airframe::flight_mixer_effectiveness(airframe, &scenario.vehicle).map(Some)
+        }
     }
 }
 
-fn settings<T: Real>(
+/// The mixer's rotor limits in precision `T`.
+fn mixer_limits<T: Real>(scenario: &Scenario) -> MixerLimits<T> {
+    MixerLimits {
+        speed_min_rad_s: T::lit(scenario.actuators.speed_min_rad_s),
+        speed_max_rad_s: T::lit(scenario.actuators.speed_max_rad_s),
+    }
+}
+
+/// The settings for an airframe of N rotors with mixer matrix `m` (4×N).
+fn settings_n<T: Real, const N: usize>(
     scenario: &Scenario,
     design: &ControllerDesign,
-    geometry: &RotorGeometry<f64>,
-) -> ControllerSettings<T> {
+    m: &Matrix4xX<f64>,
+) -> ControllerSettings<T, N> {
+    let m = SMatrix::<T, 4, N>::from_fn(|r, c| T::lit(m[(r, c)]));
+    settings::<T>(scenario, design).with_rotors(m, mixer_limits(scenario))
+}
+
+/// Builds the mixer of an airframe's matrix `m` (4×N), as the flight code
+/// would: the check of `[airframe]` against the rotor limits.
+pub(crate) fn check_mixer(m: &Matrix4xX<f64>, scenario: &Scenario) -> Result<(), SimError> {
+    let err = |source: hexadob_control::SettingsError| SimError::Controller { source };
+    let limits = mixer_limits::<f64>(scenario);
+    match m.ncols() {
+        4 => Mixer::<f64, 4>::from_effectiveness(SMatrix::from_column_slice(m.as_slice()), limits)
+            .map(|_| ()),
+        6 => Mixer::<f64, 6>::from_effectiveness(SMatrix::from_column_slice(m.as_slice()), limits)
+            .map(|_| ()),
+        _ => Mixer::<f64, 8>::from_effectiveness(SMatrix::from_column_slice(m.as_slice()), limits)
+            .map(|_| ()),
+    }
+    .map_err(err)
+}
+
+fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> ControllerSettings<T> {
     let c = &scenario.controller;
     let v = design.v_nominal.map(T::lit);
     let law = FeedbackLaw::Lqr(design.k.map(T::lit));
     let mixer = match scenario.actuators.model {
         ActuatorModel::Ideal => None,
-        ActuatorModel::Rotors => Some((
-            match &scenario.airframe {
-                // Built in T directly, as before airframes existed (bit for bit).
-                None => RotorGeometry::hexarotor_eq9(),
-                Some(_) => RotorGeometry {
-                    angle_rad: geometry.angle_rad.map(T::lit),
-                    arm_ratio: geometry.arm_ratio.map(T::lit),
-                    spin: geometry.spin.map(T::lit),
-                },
-            },
-            MixerLimits {
-                speed_min_rad_s: T::lit(scenario.actuators.speed_min_rad_s),
-                speed_max_rad_s: T::lit(scenario.actuators.speed_max_rad_s),
-            },
-        )),
+        // Built in T directly, as before airframes existed (bit for bit); an
+        // `[airframe]` replaces it by its matrix (`settings_n`).
+        ActuatorModel::Rotors => Some((RotorGeometry::hexarotor_eq9(), mixer_limits(scenario))),
     };
     ControllerSettings {
         law,
@@ -229,7 +259,7 @@ impl FlightController {
     pub fn new(scenario: &Scenario, design: &ControllerDesign) -> Result<Self, SimError> {
         let err = |source: hexadob_control::SettingsError| SimError::Controller { source };
         check_envelope(scenario)?;
-        let geometry = mixer_geometry(scenario)?;
+        let matrix = mixer_matrix(scenario)?;
         let u_t = 6.0 * scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
         let representable = match scenario.controller.precision {
             Precision::F64 => u_t.is_finite(),
@@ -250,15 +280,34 @@ impl FlightController {
                 ),
             ));
         }
-        Ok(match scenario.controller.precision {
-            Precision::F64 => Self::F64(Box::new(
-                AttitudeController::new(settings::<f64>(scenario, design, &geometry))
-                    .map_err(err)?,
+        let f64 = scenario.controller.precision == Precision::F64;
+        Ok(match (matrix, f64) {
+            (None, true) => Self::F64(Box::new(
+                AttitudeController::new(settings::<f64>(scenario, design)).map_err(err)?,
             )),
-            Precision::F32 => Self::F32(Box::new(
-                AttitudeController::new(settings::<f32>(scenario, design, &geometry))
-                    .map_err(err)?,
+            (None, false) => Self::F32(Box::new(
+                AttitudeController::new(settings::<f32>(scenario, design)).map_err(err)?,
             )),
+            (Some(m), f64) => match (m.ncols(), f64) {
+                (4, true) => Self::F64Quad(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+                (4, false) => Self::F32Quad(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+                (6, true) => Self::F64(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+                (6, false) => Self::F32(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+                (_, true) => Self::F64Octa(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+                (_, false) => Self::F32Octa(Box::new(
+                    AttitudeController::new(settings_n(scenario, design, &m)).map_err(err)?,
+                )),
+            },
         })
     }
 }

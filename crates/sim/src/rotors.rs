@@ -1,4 +1,4 @@
-//! The six rotors as actuators: speed limits and an optional first-order motor lag.
+//! The rotors (six by default, N in general) as actuators: speed limits and an optional first-order motor lag.
 //!
 //! | quantity | equation |
 //! |---|---|
@@ -70,31 +70,31 @@ impl RotorSettings {
     }
 }
 
-/// Six rotors with speed limits and first-order lag, driven by sampled commands
-/// held over each interval.
+/// N rotors (six by default: the paper's hexarotor) with speed limits and
+/// first-order lag, driven by sampled commands held over each interval.
 ///
 /// Use: [`RotorBank::command`] at a controller sample, [`RotorBank::omega_sq_at`]
 /// for the speeds the plant sees during the interval (e.g. at RK4 stage times),
 /// [`RotorBank::advance`] at the end of each plant step.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RotorBank {
+pub struct RotorBank<const N: usize = 6> {
     settings: RotorSettings,
     /// Speeds at the start of the current interval, rad/s.
-    speed_rad_s: [f64; 6],
+    speed_rad_s: [f64; N],
     /// Held (limited) command, rad/s.
-    speed_cmd_rad_s: [f64; 6],
+    speed_cmd_rad_s: [f64; N],
     /// The same command as speed squared, rad²/s² (kept so that without lag the
     /// plant sees exactly the limited command, not √ then squared).
-    omega_sq_cmd_rad2_s2: [f64; 6],
+    omega_sq_cmd_rad2_s2: [f64; N],
     /// Which rotors' last command was clamped.
-    clamped: [bool; 6],
+    clamped: [bool; N],
 }
 
-impl RotorBank {
+impl<const N: usize> RotorBank<N> {
     /// A bank spinning at `initial_speed_rad_s` (clamped to the limits), commanded to stay there.
     ///
     /// Fails if the settings do not validate.
-    pub fn new(settings: RotorSettings, initial_speed_rad_s: [f64; 6]) -> Result<Self, SimError> {
+    pub fn new(settings: RotorSettings, initial_speed_rad_s: [f64; N]) -> Result<Self, SimError> {
         settings.validate()?;
         let limited = initial_speed_rad_s
             .map(|w| limit_speed_sq(w * w, settings.speed_min_rad_s, settings.speed_max_rad_s).0);
@@ -104,14 +104,14 @@ impl RotorBank {
             speed_rad_s: speed,
             speed_cmd_rad_s: speed,
             omega_sq_cmd_rad2_s2: limited,
-            clamped: [false; 6],
+            clamped: [false; N],
         })
     }
 
     /// A bank with every rotor at speed √(`omega_sq_rad2_s2`) (e.g. the hover value), clamped to the limits.
     pub fn uniform(settings: RotorSettings, omega_sq_rad2_s2: f64) -> Result<Self, SimError> {
         let w = omega_sq_rad2_s2.max(0.0).sqrt();
-        Self::new(settings, [w; 6])
+        Self::new(settings, [w; N])
     }
 
     /// The settings in use.
@@ -124,7 +124,7 @@ impl RotorBank {
     ///
     /// Each is limited to [ω_min², ω_max²]; negative values go to ω_min, +∞ to
     /// ω_max, NaN to ω_min. Which ones were changed is recorded ([`RotorBank::clamped`]).
-    pub fn command(&mut self, omega_sq_cmd_rad2_s2: &[f64; 6]) {
+    pub fn command(&mut self, omega_sq_cmd_rad2_s2: &[f64; N]) {
         for (i, &w2) in omega_sq_cmd_rad2_s2.iter().enumerate() {
             let (w2, hit) = limit_speed_sq(
                 w2,
@@ -143,7 +143,7 @@ impl RotorBank {
     }
 
     /// Which rotors' last command fell outside the limits (or was NaN).
-    pub fn clamped(&self) -> [bool; 6] {
+    pub fn clamped(&self) -> [bool; N] {
         self.clamped
     }
 
@@ -153,29 +153,29 @@ impl RotorBank {
     }
 
     /// The held command after limiting, as speeds squared (rad²/s²).
-    pub fn commanded_omega_sq_rad2_s2(&self) -> [f64; 6] {
+    pub fn commanded_omega_sq_rad2_s2(&self) -> [f64; N] {
         self.omega_sq_cmd_rad2_s2
     }
 
     /// Rotor speeds at the start of the current interval, rad/s (after the command if τ_m = 0).
-    pub fn speed_rad_s(&self) -> [f64; 6] {
+    pub fn speed_rad_s(&self) -> [f64; N] {
         self.speed_rad_s
     }
 
     /// Rotor speeds squared at the start of the current interval, rad²/s².
-    pub fn omega_sq_rad2_s2(&self) -> [f64; 6] {
+    pub fn omega_sq_rad2_s2(&self) -> [f64; N] {
         self.omega_sq_at(0.0)
     }
 
     /// Rotor speeds `elapsed_s` after the start of the current interval, rad/s
     /// (exact solution of the lag; `elapsed_s` ≤ 0 gives the start values).
-    pub fn speed_at(&self, elapsed_s: f64) -> [f64; 6] {
+    pub fn speed_at(&self, elapsed_s: f64) -> [f64; N] {
         let tau = self.settings.motor_time_constant_s;
         if tau == 0.0 || elapsed_s <= 0.0 {
             return self.speed_rad_s;
         }
         let decay = (-elapsed_s / tau).exp();
-        let mut out = [0.0; 6];
+        let mut out = [0.0; N];
         for (o, (&w0, &wc)) in out
             .iter_mut()
             .zip(self.speed_rad_s.iter().zip(self.speed_cmd_rad_s.iter()))
@@ -188,7 +188,7 @@ impl RotorBank {
     /// Rotor speeds squared `elapsed_s` after the start of the current interval, rad²/s².
     ///
     /// Without lag this is exactly the limited command.
-    pub fn omega_sq_at(&self, elapsed_s: f64) -> [f64; 6] {
+    pub fn omega_sq_at(&self, elapsed_s: f64) -> [f64; N] {
         if self.settings.motor_time_constant_s == 0.0 {
             return self.omega_sq_cmd_rad2_s2;
         }

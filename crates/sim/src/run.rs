@@ -238,7 +238,20 @@ pub struct RunOutput {
 pub struct Simulation {
     design: ControllerDesign,
     controller: FlightController,
+    /// The rotor bank, of the flight controller's rotor count.
+    bank: Bank,
     world: World,
+}
+
+/// The rotors when they are modelled, one variant per rotor count flown
+/// ([`crate::airframe::FLOWN_ROTOR_COUNTS`]).
+#[derive(Debug, Clone)]
+enum Bank {
+    /// Ideal actuation: no rotors.
+    None,
+    Four(RotorBank<4>),
+    Six(RotorBank<6>),
+    Eight(RotorBank<8>),
 }
 
 /// Everything outside the flight computer: the vehicle, its actuators, the
@@ -247,7 +260,6 @@ pub struct Simulation {
 struct World {
     scenario: Scenario,
     plant: Plant,
-    rotors: Option<RotorBank>,
     disturbance: Disturbance,
     sensors: Sensors,
     /// True vehicle.
@@ -298,23 +310,26 @@ impl Simulation {
             effectiveness(&rotors)
         });
         let hover_sq = scenario.vehicle.hover_rotor_speed_sq_rad2_s2();
-        let rotors = match scenario.actuators.model {
-            ActuatorModel::Ideal => None,
-            ActuatorModel::Rotors => Some(RotorBank::uniform(
-                scenario.actuators.rotor_settings(),
-                hover_sq,
-            )?),
+        let rotor_count = airframe_e.as_ref().map_or(6, |e| e.ncols());
+        // Each rotor starts at its share of m·g/b (u_T = 6·hover_sq).
+        let share = 6.0 * hover_sq / rotor_count as f64;
+        let settings = scenario.actuators.rotor_settings();
+        let bank = match (scenario.actuators.model, rotor_count) {
+            (ActuatorModel::Ideal, _) => Bank::None,
+            (ActuatorModel::Rotors, 4) => Bank::Four(RotorBank::uniform(settings, share)?),
+            (ActuatorModel::Rotors, 8) => Bank::Eight(RotorBank::uniform(settings, share)?),
+            (ActuatorModel::Rotors, _) => Bank::Six(RotorBank::uniform(settings, hover_sq)?),
         };
         let disturbance = Disturbance::build(&scenario.disturbance, scenario.horizon_s(), series)?;
         let sensors = Sensors::new(&scenario.sensors)?;
         Ok(Self {
             design,
             controller,
+            bank,
             world: World {
                 scenario: scenario.clone(),
                 inv_v_nominal: scenario.vehicle.v_diag().map(|v| 1.0 / v),
                 plant,
-                rotors,
                 disturbance,
                 sensors,
                 truth,
@@ -345,7 +360,7 @@ impl Simulation {
     /// Whether rotor speeds are modelled (the time series then has
     /// [`ROTOR_COLUMNS`]).
     pub fn rotors_modelled(&self) -> bool {
-        self.world.rotors.is_some()
+        !matches!(self.bank, Bank::None)
     }
 
     /// Runs the scenario, keeping every `output_every`-th sample in memory if
@@ -383,9 +398,21 @@ impl Simulation {
     ) -> Result<RunSummary, SimError> {
         // One loop per precision of the flight code, so that an f64
         // controller's command is read in place.
-        match &mut self.controller {
-            FlightController::F64(c) => self.world.run(c, sink, progress),
-            FlightController::F32(c) => self.world.run(c, sink, progress),
+        let w = &mut self.world;
+        match (&mut self.controller, &mut self.bank) {
+            (FlightController::F64(c), Bank::None) => w.run(c, None, sink, progress),
+            (FlightController::F32(c), Bank::None) => w.run(c, None, sink, progress),
+            (FlightController::F64(c), Bank::Six(b)) => w.run(c, Some(b), sink, progress),
+            (FlightController::F32(c), Bank::Six(b)) => w.run(c, Some(b), sink, progress),
+            (FlightController::F64Quad(c), Bank::Four(b)) => w.run(c, Some(b), sink, progress),
+            (FlightController::F32Quad(c), Bank::Four(b)) => w.run(c, Some(b), sink, progress),
+            (FlightController::F64Octa(c), Bank::Eight(b)) => w.run(c, Some(b), sink, progress),
+            (FlightController::F32Octa(c), Bank::Eight(b)) => w.run(c, Some(b), sink, progress),
+            // Not built by `Simulation::new`: both follow the airframe's rotor count.
+            _ => Err(SimError::invalid(
+                "airframe",
+                "gives the flight controller and the rotor bank different rotor counts",
+            )),
         }
     }
 }
@@ -395,15 +422,16 @@ impl World {
     /// step, N·m: `tau[m]` with w(t) from `w[m]` and the held input
     /// `u_applied` (ideal actuation) or the rotor bank's ω²(t).
     #[inline(always)]
-    fn fill_torques_b_nm(
+    fn fill_torques_b_nm<const N: usize>(
         &self,
+        bank: Option<&RotorBank<N>>,
         grid_s: f64,
         u_applied: &Vector3<f64>,
         w: &[Vector3<f64>],
         tau: &mut [Vector3<f64>],
     ) {
         let entry = self.disturbance.entry();
-        match &self.rotors {
+        match bank {
             None => {
                 // τ = J·V·u (+ J·V·w for input entry, + w for torque entry).
                 let base = self.jv_true.component_mul(u_applied);
@@ -423,9 +451,12 @@ impl World {
             Some(bank) => {
                 for (m, (t, w)) in tau.iter_mut().zip(w).enumerate() {
                     let omega_sq = bank.omega_sq_at(m as f64 * grid_s);
-                    let moments = match &self.airframe_e {
-                        None => self.truth.rotor_torques_b_nm(&omega_sq),
-                        Some(e) => rotor_moments_b_nm(e, &omega_sq),
+                    // Without `[airframe]` N is 6 (eq. 9 of `truth`); with
+                    // one, E has N columns.
+                    let moments = match (&self.airframe_e, <&[f64; 6]>::try_from(&omega_sq[..])) {
+                        (None, Ok(eq9)) => self.truth.rotor_torques_b_nm(eq9),
+                        (Some(e), _) => rotor_moments_b_nm(e, &omega_sq),
+                        (None, Err(_)) => Vector3::zeros(),
                     };
                     let rotors = self.gain_scale.component_mul(&moments);
                     *t = match entry {
@@ -438,9 +469,10 @@ impl World {
     }
 
     /// The closed loop with `controller`, the flight code in precision `T`.
-    fn run<T: Real, S: SampleSink>(
+    fn run<T: Real, const N: usize, S: SampleSink>(
         &mut self,
-        controller: &mut AttitudeController<T>,
+        controller: &mut AttitudeController<T, N>,
+        mut bank: Option<&mut RotorBank<N>>,
         sink: &mut S,
         mut progress: impl FnMut(f64),
     ) -> Result<RunSummary, SimError> {
@@ -504,12 +536,18 @@ impl World {
             if rejected {
                 rejections.add(k, t_k, &cmd.flags)?;
             }
-            if let Some(bank) = self.rotors.as_mut() {
+            if let Some(bank) = bank.as_deref_mut() {
                 bank.command(&cmd.omega_sq.map(T::to_f64));
             }
             // The torque depends on time only over [t_k, t_k + h]: it is
             // evaluated once per stage time and shared by neighbouring substeps.
-            self.fill_torques_b_nm(grid, &out.u_applied, &w_stages, &mut tau_stages);
+            self.fill_torques_b_nm(
+                bank.as_deref(),
+                grid,
+                &out.u_applied,
+                &w_stages,
+                &mut tau_stages,
+            );
 
             // Eq. 26 from the plant's own derivative at t_k.
             let omega_dot = self.plant.angular_acceleration_b(&tau_stages[0]);
@@ -540,10 +578,9 @@ impl World {
                     delta_hat: out.delta_hat.into(),
                     delta: delta.into(),
                     w: w_stages[0].into(),
-                    rotor_speed_rad_s: self
-                        .rotors
-                        .as_ref()
-                        .map(|b| b.speed_rad_s())
+                    rotor_speed_rad_s: bank
+                        .as_deref()
+                        .map(|b| first_six(&b.speed_rad_s()))
                         .unwrap_or([0.0; 6]),
                 };
                 sink.record(&sample)
@@ -557,7 +594,7 @@ impl World {
                     self.plant.step_rk4_timed(hp, taus);
                 }
             }
-            if let Some(bank) = self.rotors.as_mut() {
+            if let Some(bank) = bank.as_deref_mut() {
                 bank.advance(h);
             }
             attitude = *tracker.update(&self.plant.state.q_ib);
@@ -573,7 +610,7 @@ impl World {
         let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
         Ok(RunSummary {
             metrics,
-            rotors_modelled: self.rotors.is_some(),
+            rotors_modelled: bank.is_some(),
             recorded,
         })
     }
@@ -715,7 +752,7 @@ struct CommandView {
 
 impl CommandView {
     #[inline(always)]
-    fn new<T: Real>(cmd: &Command<T>) -> Self {
+    fn new<T: Real, const N: usize>(cmd: &Command<T, N>) -> Self {
         let f = |v: &Vector3<T>| v.map(T::to_f64);
         Self {
             u: f(&cmd.u),
@@ -725,6 +762,16 @@ impl CommandView {
             r_ddot_rad_s2: f(&cmd.reference.r_ddot_rad_s2),
         }
     }
+}
+
+/// The speeds of rotors 1 to 6 (the time series' columns; zero beyond N).
+#[inline]
+fn first_six<const N: usize>(speeds: &[f64; N]) -> [f64; 6] {
+    let mut out = [0.0; 6];
+    for (o, s) in out.iter_mut().zip(speeds) {
+        *o = *s;
+    }
+    out
 }
 
 /// Wraps each angle to (−π, π].

@@ -58,7 +58,7 @@ impl Scenario {
     /// `[airframe]`: its own checks, then what the run needs of it: rotors
     /// modelled (ideal actuation applies J⁻¹τ = V·u of eq. 11 from
     /// `[vehicle]`, which no airframe enters, so an airframe there would be
-    /// ignored) and a geometry the flight controller's six-rotor mixer can fly.
+    /// ignored) and a geometry the flight controller's mixer can fly.
     fn validate_airframe(&self) -> Result<(), SimError> {
         let Some(airframe) = &self.airframe else {
             return Ok(());
@@ -71,17 +71,8 @@ impl Scenario {
                  applies J^-1 tau = V u of eq. 11 from [vehicle], which no airframe enters)",
             ));
         }
-        let geometry = crate::airframe::flight_mixer_geometry(airframe, &self.vehicle)?;
-        let rotors = self.actuators.rotor_settings();
-        hexadob_control::Mixer::new(
-            &geometry,
-            hexadob_control::MixerLimits {
-                speed_min_rad_s: rotors.speed_min_rad_s,
-                speed_max_rad_s: rotors.speed_max_rad_s,
-            },
-        )
-        .map_err(|source| SimError::Controller { source })?;
-        Ok(())
+        let m = crate::airframe::flight_mixer_effectiveness(airframe, &self.vehicle)?;
+        crate::controllers::check_mixer(&m, self)
     }
 
     fn validate_reference(&self) -> Result<(), SimError> {

@@ -381,38 +381,64 @@ fn more_than_twelve_rotors_are_refused_with_the_limit() {
 }
 
 #[test]
-fn airframes_the_six_rotor_flight_mixer_cannot_fly_are_refused() {
-    let e = parse_err("[airframe]\nlayout = \"quad-x\"\narm_m = 0.125\n");
+fn airframes_the_flight_mixer_cannot_fly_are_refused_and_the_others_accepted() {
+    // Quad and octo airframes fly (tests/rotor_counts.rs); five rotors do not.
+    let rotors = "[actuators]\nmodel = \"rotors\"\n";
+    for l in [
+        "[airframe]\nlayout = \"quad-x\"\narm_m = 0.125\n",
+        "[airframe]\nlayout = \"octa-x\"\narm_m = 0.3\n",
+    ] {
+        Scenario::from_toml_str(&format!("{rotors}{l}")).unwrap();
+    }
+    let five: String = (0..5)
+        .map(|i| {
+            let (s, c) = (72.0_f64 * i as f64).to_radians().sin_cos();
+            let km = if i % 2 == 0 { 1.5445e-3 } else { -1.5445e-3 };
+            format!(
+                "[[airframe.rotor]]\nposition_m = [{}, {}, 0.0]\nmoment_ratio_m = {km}\n",
+                0.275 * c,
+                0.275 * s
+            )
+        })
+        .collect();
+    let e = parse_err(&five);
     assert!(
-        e.contains("has 4 rotors")
-            && e.contains(
-                "the flight controller's mixer supports 6 rotors; N-rotor allocation is not built yet"
-            ),
+        e.contains("has 5 rotors") && e.contains("4, 6 or 8 rotors"),
         "{e}"
     );
-    let e = parse_err("[airframe]\nlayout = \"octa-x\"\narm_m = 0.3\n");
-    assert!(e.contains("has 8 rotors"), "{e}");
     let ideal = Scenario::from_toml_str("[airframe]\nlayout = \"hexa-x\"\narm_m = 0.275\n")
         .expect_err("ideal actuation")
         .to_string();
     assert!(ideal.contains("actuators.model = \"rotors\""), "{ideal}");
-    // A thrust coefficient other than [vehicle]'s: the mixer's u_T = Σω² would be wrong.
-    let e =
-        parse_err("[airframe]\nlayout = \"hexa-x\"\narm_m = 0.275\nthrust_coeff_n_s2 = 2.87e-7\n");
+    // A quad whose four rotors spin one way: no yaw, rank 3, with the numbers.
+    let same_spin: String = [45.0_f64, -135.0, -45.0, 135.0]
+        .iter()
+        .map(|a| {
+            let (s, c) = a.to_radians().sin_cos();
+            format!(
+                "[[airframe.rotor]]\nposition_m = [{}, {}, 0.0]\nmoment_ratio_m = 1.5445e-3\n",
+                0.125 * c,
+                0.125 * s
+            )
+        })
+        .collect();
+    let e = parse_err(&same_spin);
     assert!(
-        e.contains("airframe.thrust_coeff_n_s2") && e.contains("eq. 8"),
+        e.contains("airframe") && e.contains("rank 3 of 4") && e.contains("condition number"),
         "{e}"
     );
-    let e =
-        parse_err("[airframe]\nlayout = \"hexa-x\"\narm_m = 0.275\nmoment_ratio_m = 1.547e-3\n");
-    // Four significant digits (the issue's own example) are accepted.
-    let ok = "[airframe]\nlayout = \"hexa-x\"\narm_m = 0.275\nthrust_coeff_n_s2 = 2.863e-7\nmoment_ratio_m = 1.5445e-3\n";
-    Scenario::from_toml_str(&format!("[actuators]\nmodel = \"rotors\"\n{ok}")).unwrap();
-    assert!(
-        e.contains("airframe.moment_ratio_m") && e.contains("yaw"),
-        "{e}"
-    );
-    // An explicit list: a tilted rotor, a rotor on the centre line.
+    // What the six-rotor parametrisation refused, the matrix takes: another
+    // thrust coefficient, another moment ratio, a tilted rotor, a rotor on
+    // the centre line (its column still adds thrust and yaw).
+    for extra in [
+        "thrust_coeff_n_s2 = 2.87e-7\n",
+        "moment_ratio_m = 1.547e-3\n",
+    ] {
+        Scenario::from_toml_str(&format!(
+            "{rotors}[airframe]\nlayout = \"hexa-x\"\narm_m = 0.275\n{extra}"
+        ))
+        .unwrap();
+    }
     let six = |first: &str| {
         let mut t = String::new();
         t.push_str(first);
@@ -431,35 +457,13 @@ fn airframes_the_six_rotor_flight_mixer_cannot_fly_are_refused() {
         }
         t
     };
-    let e = parse_err(&six(
+    for first in [
         "[[airframe.rotor]]\nposition_m = [0.275, 0.0, 0.0]\naxis = [0.1, 0.0, -1.0]\nmoment_ratio_m = 1.5445e-3\n",
-    ));
-    assert!(
-        e.contains("airframe.rotor[0].axis") && e.contains("straight up"),
-        "{e}"
-    );
-    // Tilted by 0.01 rad about one axis: the vertical component is within
-    // the tolerance, the tilt is not.
-    for (axis, j) in [("[0.01, 0.0, -1.0]", 0), ("[0.0, 0.01, -1.0]", 1)] {
-        let e = parse_err(&six(&format!(
-            "[[airframe.rotor]]\nposition_m = [0.275, 0.0, 0.0]\naxis = {axis}\nmoment_ratio_m = 1.5445e-3\n"
-        )));
-        assert!(
-            e.contains("airframe.rotor[0].axis") && e.contains("straight up"),
-            "{j}: {e}"
-        );
-    }
-    let e = parse_err(&six(
         "[[airframe.rotor]]\nposition_m = [0.0, 0.0, 0.1]\nmoment_ratio_m = 1.5445e-3\n",
-    ));
-    assert!(
-        e.contains("airframe.rotor[0].position_m") && e.contains("lever"),
-        "{e}"
-    );
-    // The same list with rotor 1 on its arm is accepted.
-    let ok =
-        six("[[airframe.rotor]]\nposition_m = [0.275, 0.0, 0.0]\nmoment_ratio_m = 1.5445e-3\n");
-    Scenario::from_toml_str(&format!("[actuators]\nmodel = \"rotors\"\n{ok}")).unwrap();
+        "[[airframe.rotor]]\nposition_m = [0.275, 0.0, 0.0]\nmoment_ratio_m = 1.5445e-3\n",
+    ] {
+        Scenario::from_toml_str(&format!("{rotors}{}", six(first))).unwrap();
+    }
 }
 
 fn hover_rotors(airframe: &str, extra: &str) -> Scenario {

@@ -156,9 +156,10 @@ fn the_section_to_paste_is_a_valid_airframe_in_si_units() {
     // Pasted into a scenario with rotors, it parses and gives the file's
     // matrix scaled to SI: b/CT on every entry.
     let scenario = Scenario::from_toml_str(&format!("[actuators]\nmodel = \"rotors\"\n{text}"));
-    // Its yaw moments are b·0.05, not the vehicle's k: the six-rotor mixer refuses that.
-    let e = scenario.expect_err("KM 0.05 against k/b").to_string();
-    assert!(e.contains("airframe.rotor[0].moment_ratio_m"), "{e}");
+    // Its yaw moments are b·0.05, not the vehicle's k: the mixer's matrix
+    // takes them as they are (its yaw row is E's over k, eq. 11's V keeps k).
+    let scenario = scenario.expect("KM 0.05 is an airframe the mixer can fly");
+    assert_eq!(scenario.airframe.as_ref().map(|a| a.rotor.len()), Some(6));
     let parsed: AirframeSettings = af.clone();
     let si = effectiveness(&parsed.rotors(&v));
     let px4 = g.effectiveness();

@@ -68,6 +68,7 @@ pub const PRESETS: &[Preset] = presets![
     "tuned-case3-hover",
     "tuned-case3-aggressive",
     "hexa-x-550",
+    "quad-x-250",
 ];
 
 impl Preset {
