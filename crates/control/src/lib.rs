@@ -101,6 +101,7 @@ pub mod mixer;
 pub mod observer;
 pub mod pid;
 pub mod prefilter;
+pub mod reallocation;
 pub mod rivals;
 pub mod state;
 
