@@ -61,6 +61,7 @@ pub mod disturbance;
 pub mod error;
 pub mod euler_tracking;
 pub mod failure;
+pub mod faults;
 pub mod field_path;
 pub mod field_scale;
 pub mod metrics;

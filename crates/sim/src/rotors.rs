@@ -15,6 +15,7 @@ use hexadob_design::error::Num;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_non_negative, SimError};
+use crate::faults::RotorFault;
 
 /// Rotor speed limits and motor lag.
 ///
@@ -88,6 +89,10 @@ pub struct RotorBank<const N: usize = 6> {
     omega_sq_cmd_rad2_s2: [f64; N],
     /// Which rotors' last command was clamped.
     clamped: [bool; N],
+    /// Injected faults ([`crate::faults`]), per rotor.
+    faults: [Option<RotorFault>; N],
+    /// Whether any rotor has a fault (the fault-free path skips them).
+    any_fault: bool,
 }
 
 impl<const N: usize> RotorBank<N> {
@@ -105,6 +110,8 @@ impl<const N: usize> RotorBank<N> {
             speed_cmd_rad_s: speed,
             omega_sq_cmd_rad2_s2: limited,
             clamped: [false; N],
+            faults: [None; N],
+            any_fault: false,
         })
     }
 
@@ -134,6 +141,15 @@ impl<const N: usize> RotorBank<N> {
             self.omega_sq_cmd_rad2_s2[i] = w2;
             self.speed_cmd_rad_s[i] = w2.sqrt();
             self.clamped[i] = hit;
+        }
+        if self.any_fault {
+            for (i, f) in self.faults.iter().enumerate() {
+                if let Some(RotorFault::Held(w)) = f {
+                    self.omega_sq_cmd_rad2_s2[i] = w * w;
+                    self.speed_cmd_rad_s[i] = *w;
+                    self.clamped[i] = false;
+                }
+            }
         }
         if self.settings.motor_time_constant_s == 0.0 {
             // No lag: the new speed holds from the very start of the interval
@@ -188,11 +204,44 @@ impl<const N: usize> RotorBank<N> {
     /// Rotor speeds squared `elapsed_s` after the start of the current interval, rad²/s².
     ///
     /// Without lag this is exactly the limited command.
+    /// A rotor with an efficiency fault gives η·ω² (what its thrust and
+    /// reaction torque follow), the others ω².
     pub fn omega_sq_at(&self, elapsed_s: f64) -> [f64; N] {
-        if self.settings.motor_time_constant_s == 0.0 {
-            return self.omega_sq_cmd_rad2_s2;
+        let mut out = if self.settings.motor_time_constant_s == 0.0 {
+            self.omega_sq_cmd_rad2_s2
+        } else {
+            self.speed_at(elapsed_s).map(|w| w * w)
+        };
+        if self.any_fault {
+            for (o, f) in out.iter_mut().zip(&self.faults) {
+                if let Some(RotorFault::Efficiency(e)) = f {
+                    *o *= e;
+                }
+            }
         }
-        self.speed_at(elapsed_s).map(|w| w * w)
+        out
+    }
+
+    /// Injects a fault into rotor `index` (0-based) from now on: a held
+    /// rotor takes its speed at once (no spin-down) and keeps it; an
+    /// efficiency fault scales what the rotor produces. An index beyond the
+    /// bank is ignored (the scenario's validation refuses it).
+    pub fn fail(&mut self, index: usize, fault: RotorFault) {
+        if index >= N {
+            return;
+        }
+        self.faults[index] = Some(fault);
+        self.any_fault = true;
+        if let RotorFault::Held(w) = fault {
+            self.speed_rad_s[index] = w;
+            self.speed_cmd_rad_s[index] = w;
+            self.omega_sq_cmd_rad2_s2[index] = w * w;
+        }
+    }
+
+    /// The faults injected so far, per rotor.
+    pub fn faults(&self) -> &[Option<RotorFault>; N] {
+        &self.faults
     }
 
     /// Moves the start of the interval forward by `dt_s` (the command stays held).

@@ -39,6 +39,7 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::euler_tracking::EulerTracker;
+use crate::faults::FaultSpec;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
 use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
@@ -277,6 +278,8 @@ struct World {
     gain_scale: Vector3<f64>,
     /// Collective u_T for hover: m·g/b of the nominal vehicle.
     u_t: f64,
+    /// The scenario's `[[fault]]` entries in time order (stable for equal times).
+    faults: Vec<FaultSpec>,
 }
 
 impl Simulation {
@@ -338,6 +341,11 @@ impl Simulation {
                 jv_true: j_true.component_mul(&v_true),
                 gain_scale,
                 u_t: 6.0 * hover_sq,
+                faults: {
+                    let mut f = scenario.fault.clone();
+                    f.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+                    f
+                },
             },
         })
     }
@@ -504,6 +512,7 @@ impl World {
 
         // The metrics of step k are added during step k + 1 (see below).
         let mut pending: Option<MetricSample> = None;
+        let mut next_fault = 0;
 
         for k in 0..steps {
             let t_k = k as f64 * h;
@@ -537,6 +546,10 @@ impl World {
                 rejections.add(k, t_k, &cmd.flags)?;
             }
             if let Some(bank) = bank.as_deref_mut() {
+                while let Some(f) = self.faults.get(next_fault).filter(|f| f.time_s <= t_k) {
+                    bank.fail(f.rotor - 1, f.effect());
+                    next_fault += 1;
+                }
                 bank.command(&cmd.omega_sq.map(T::to_f64));
             }
             // The torque depends on time only over [t_k, t_k + h]: it is

@@ -29,6 +29,7 @@ use crate::dispersion::DispersionSpec;
 use crate::disturbance::DisturbanceSettings;
 use crate::error::SimError;
 use crate::failure::FailureCriteria;
+use crate::faults::FaultSpec;
 use crate::rotors::RotorSettings;
 use crate::sensors::SensorSettings;
 use crate::vehicle::{VehicleParams, VehicleScales};
@@ -74,6 +75,9 @@ pub struct Scenario {
     /// When a run of a campaign counts as a failure.
     #[serde(default)]
     pub failure: FailureCriteria,
+    /// Rotor faults injected into the plant ([`crate::faults`]; none by default).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fault: Vec<FaultSpec>,
     /// The fields a Monte Carlo campaign disperses (none by default).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub dispersion: Vec<DispersionSpec>,

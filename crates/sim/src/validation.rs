@@ -11,11 +11,15 @@ use hexadob_control::bounds::stability_limit;
 use hexadob_control::InputEnvelope;
 use hexadob_design::error::Num;
 
+/// The most `[[fault]]` entries a scenario may have.
+pub const MAX_FAULTS: usize = 64;
+
 impl Scenario {
     /// Checks every section; errors name the field and the reason.
     pub fn validate(&self) -> Result<(), SimError> {
         self.vehicle.validate_at("vehicle")?;
         self.validate_airframe()?;
+        self.validate_faults()?;
         if self.actuators.model == ActuatorModel::Rotors {
             let rotors = self.actuators.rotor_settings();
             rotors.validate_at("actuators")?;
@@ -73,6 +77,38 @@ impl Scenario {
         }
         let m = crate::airframe::flight_mixer_effectiveness(airframe, &self.vehicle)?;
         crate::controllers::check_mixer(&m, self)
+    }
+
+    /// `[[fault]]`: at most [`MAX_FAULTS`] entries, on modelled rotors, each
+    /// naming a rotor of the airframe (six without `[airframe]`).
+    fn validate_faults(&self) -> Result<(), SimError> {
+        if self.fault.is_empty() {
+            return Ok(());
+        }
+        if self.fault.len() > MAX_FAULTS {
+            return Err(SimError::invalid(
+                "fault",
+                format!(
+                    "lists {} faults, more than the {MAX_FAULTS} a scenario may have",
+                    self.fault.len()
+                ),
+            ));
+        }
+        if self.actuators.model != ActuatorModel::Rotors {
+            return Err(SimError::invalid(
+                "fault",
+                "acts on the rotors: set actuators.model = \"rotors\"",
+            ));
+        }
+        let rotors = self
+            .airframe
+            .as_ref()
+            .map_or(6, |a| a.rotors(&self.vehicle).len());
+        let limits = self.actuators.rotor_settings();
+        for (i, f) in self.fault.iter().enumerate() {
+            f.validate(i, rotors, limits.speed_min_rad_s, limits.speed_max_rad_s)?;
+        }
+        Ok(())
     }
 
     fn validate_reference(&self) -> Result<(), SimError> {
