@@ -19,7 +19,7 @@ use common::{assert_code, hexadob_env};
 // here from the metrics.
 use hexadob_study::claims::{
     ESTIMATE_TOLERANCE, IMPROVEMENT_FACTOR, INCREASE_FACTOR, PAPER_BOUNDS_DEG, PAYOFF_FACTOR,
-    ROTORS_INSIDE_MIN, TRACK_BOUND_DEG, TRACK_HOVER_FRACTION, TRACK_RMS_FRACTION,
+    ROTORS_INSIDE_MIN, SMOOTHING_S, TRACK_BOUND_DEG, TRACK_HOVER_FRACTION, TRACK_RMS_FRACTION,
 };
 use hexadob_study::{Half, RunId};
 
@@ -210,6 +210,27 @@ fn vs_w(run: &Run) -> ([f64; 3], [f64; 3], [f64; 3]) {
     (diff, w, scale)
 }
 
+/// rms(⟨Δ̂⟩ − ⟨w·scale⟩) per axis from the CSV, ⟨·⟩ the trailing moving
+/// average over SMOOTHING_S (fewer samples at the start).
+fn smoothed_diff(run: &Run, scale: [f64; 3]) -> [f64; 3] {
+    let (header, rows) = run.csv.as_ref().unwrap();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let dt = rows[1][col("t_s")] - rows[0][col("t_s")];
+    let n = ((SMOOTHING_S / dt).round() as usize).max(1);
+    std::array::from_fn(|i| {
+        let ax = ["phi", "theta", "psi"][i];
+        let (cd, cw) = (col(&format!("dhat_{ax}")), col(&format!("w_{ax}")));
+        let average = |c: usize, k: usize, f: f64| {
+            let from = (k + 1).saturating_sub(n);
+            rows[from..=k].iter().map(|r| r[c] * f).sum::<f64>() / (k + 1 - from) as f64
+        };
+        let sum: f64 = (0..rows.len())
+            .map(|k| (average(cd, k, 1.0) - average(cw, k, scale[i])).powi(2))
+            .sum();
+        (sum / rows.len() as f64).sqrt()
+    })
+}
+
 fn tracks(run: &Run) -> bool {
     let m = run.metrics.as_ref().unwrap();
     let s = &run.scenario;
@@ -253,7 +274,7 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
             let (r1, r2) = (run("case1", mission), run("case2", mission));
             match (&r1.metrics, &r2.metrics) {
                 (Some(m1), Some(m2)) => {
-                    holds((0..3).any(|i| {
+                    holds((0..3).all(|i| {
                         axis(m2, i).rms_err_deg >= INCREASE_FACTOR * axis(m1, i).rms_err_deg
                     }))
                 }
@@ -275,8 +296,9 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
             if r.metrics.is_none() {
                 return "does not hold";
             }
-            let (diff, w, _) = vs_w(r);
-            holds((0..3).all(|i| diff[i] <= ESTIMATE_TOLERANCE * w[i]))
+            let (_, w, scale) = vs_w(r);
+            let smoothed = smoothed_diff(r, scale);
+            holds((0..3).all(|i| smoothed[i] <= ESTIMATE_TOLERANCE * w[i]))
         }
         [case, mission, "dhat-delta"] => {
             match &run(case, mission).metrics {
@@ -489,14 +511,14 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
         let Some(id) = c[0].strip_prefix('`').and_then(|s| s.strip_suffix('`')) else {
             continue;
         };
-        if !(id.starts_with("paper.") || id.starts_with("tuned.")) || c.len() != 6 {
+        if !(id.starts_with("paper.") || id.starts_with("tuned.")) || c.len() != 7 {
             continue;
         }
         let verdict = c[4].as_str();
         assert_eq!(verdict, expected_verdict(id, &runs), "claim {id}: {line}");
         assert_eq!(json_verdicts[id], verdict, "claims.json {id}");
         if verdict == "does not hold" {
-            assert!(c[5] != "—" && !c[5].is_empty(), "claim {id} has no reason");
+            assert!(c[6] != "—" && !c[6].is_empty(), "claim {id} has no reason");
         }
         checked += 1;
     }

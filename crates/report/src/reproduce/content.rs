@@ -467,8 +467,8 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
         &format!("{}-claims", half.id()),
     );
     doc.para(match half {
-        Half::Paper => "Each claim of section 5, what this implementation measured with the paper's literal design, and whether the claim holds by the criterion in its row (see [the criteria](#criteria)).",
-        Half::Tuned => "The same claims for the tuned design (it has no Case 1), plus the rotor limits a design that would fly must respect.",
+        Half::Paper => "Each claim of section 5, what this implementation measured with the paper's literal design, and whether the claim holds by the criterion in its row (see [the criteria](#criteria)). A claim the paper makes of the attitude holds only if it holds on every axis (\"unable to sufficiently track\" needs one axis that fails); the column \"per axis\" gives the verdict on roll, pitch and yaw (✓ holds, ✗ does not).",
+        Half::Tuned => "The same claims for the tuned design (it has no Case 1), plus the rotor limits a design that would fly must respect. \"Per axis\" as above.",
     });
     doc.table(
         vec![
@@ -477,6 +477,7 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
             s("criterion"),
             s("measured"),
             s("verdict"),
+            s("per axis"),
             s("reason"),
         ],
         list.iter()
@@ -487,6 +488,7 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
                     c.criterion.clone(),
                     c.measured.clone(),
                     s(c.verdict.words()),
+                    per_axis_marks(c.axes),
                     if c.reason.is_empty() {
                         s("—")
                     } else {
@@ -496,6 +498,24 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
             })
             .collect(),
     );
+}
+
+/// "roll ✓, pitch ✗, yaw ✓" (✓ holds, ✗ does not), or "—" for a claim without axes.
+pub(super) fn per_axis_marks(axes: Option<[Verdict; 3]>) -> String {
+    match axes {
+        None => s("—"),
+        Some(v) => (0..3)
+            .map(|i| {
+                let mark = match v[i] {
+                    Verdict::Holds => "✓",
+                    Verdict::DoesNotHold => "✗",
+                    Verdict::NotEvaluated => "?",
+                };
+                format!("{} {mark}", AXIS_WORDS[i])
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
 }
 
 fn files_section(doc: &mut Document, input: &ReportInput<'_>) {
@@ -544,6 +564,11 @@ pub fn claims_json(claims_by_half: &[(Half, Vec<Claim>)]) -> serde_json::Value {
                     "criterion": c.criterion,
                     "measured": c.measured,
                     "verdict": c.verdict.words(),
+                    "axes": c.axes.map(|v| serde_json::json!({
+                        "roll": v[0].words(),
+                        "pitch": v[1].words(),
+                        "yaw": v[2].words(),
+                    })),
                     "reason": c.reason,
                 })
             })

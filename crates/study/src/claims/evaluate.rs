@@ -7,6 +7,7 @@
 
 use super::*;
 use crate::campaign::RunId;
+use hexadob_sim::Entry;
 
 /// A completed run as a criterion sees it.
 #[derive(Debug, Clone, Copy)]
@@ -28,6 +29,30 @@ pub struct Finding {
     pub verdict: Verdict,
     /// Why it does not hold (empty when it holds).
     pub reason: String,
+    /// The verdict on each axis (roll, pitch, yaw), for a claim the paper
+    /// states of every axis or of some axis; None for one that has no axes.
+    pub axes: Option<[Verdict; 3]>,
+}
+
+/// How the verdicts of the three axes make a claim's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxisRule {
+    /// The claim holds when it holds on every axis ("the errors are
+    /// increased", "Δ̂ almost similar to w").
+    Every,
+    /// The claim holds when it holds on some axis ("unable to sufficiently
+    /// track": one axis that fails is enough).
+    Some,
+}
+
+impl AxisRule {
+    /// The claim's verdict from its axes' verdicts.
+    pub fn combine(self, ok: [bool; 3]) -> bool {
+        match self {
+            AxisRule::Every => ok.iter().all(|&x| x),
+            AxisRule::Some => ok.iter().any(|&x| x),
+        }
+    }
 }
 
 impl Finding {
@@ -37,19 +62,42 @@ impl Finding {
             measured,
             verdict: verdict(ok),
             reason: if ok { String::new() } else { reason() },
+            axes: None,
         }
+    }
+
+    /// Per axis: `ok[i]` is the verdict on axis i, `rule` makes the claim's
+    /// verdict from them, and `also` must hold as well (a condition that is
+    /// not per axis, e.g. the rotors inside their limits).
+    fn per_axis(
+        ok: [bool; 3],
+        rule: AxisRule,
+        also: bool,
+        measured: String,
+        reason: impl FnOnce() -> String,
+    ) -> Self {
+        let mut f = Finding::judged(rule.combine(ok) && also, measured, reason);
+        f.axes = Some(ok.map(verdict));
+        f
     }
 }
 
 /// How a criterion judges completed runs.
 type Judge = Box<dyn Fn(&[Completed<'_>]) -> Finding + Send + Sync>;
 
+/// How a criterion states itself for the runs it reads (made or diverged).
+type Describe = Box<dyn Fn(&[&RunFacts]) -> String + Send + Sync>;
+
 /// A claim's criterion: its text, its verdict when a run it needs diverged,
 /// and how it judges the runs when they all completed (in the order of
 /// [`ClaimSpec::runs`]).
 pub struct Criterion {
-    /// The criterion, with its numbers, as the report states it.
+    /// The criterion, with its numbers, as the report states it when its
+    /// runs are not at hand.
     pub text: String,
+    /// The criterion as stated for the runs it reads, when that depends on
+    /// them (e.g. the units of w follow the run's `disturbance.entry`).
+    describe: Option<Describe>,
     /// The verdict when a run diverged: [`Verdict::DoesNotHold`], except
     /// for claims a divergence proves (a diverged Case 2 certainly does not
     /// track).
@@ -64,8 +112,26 @@ impl Criterion {
     ) -> Self {
         Criterion {
             text,
+            describe: None,
             if_diverged: Verdict::DoesNotHold,
             judge: Box::new(judge),
+        }
+    }
+
+    /// The criterion stated for its runs by `describe`.
+    fn described(
+        mut self,
+        describe: impl Fn(&[&RunFacts]) -> String + Send + Sync + 'static,
+    ) -> Self {
+        self.describe = Some(Box::new(describe));
+        self
+    }
+
+    /// The criterion's text for `runs` (all the runs it reads).
+    pub fn text_for(&self, runs: &[&RunFacts]) -> String {
+        match &self.describe {
+            Some(d) => d(runs),
+            None => self.text.clone(),
         }
     }
 
@@ -92,13 +158,14 @@ pub struct ClaimSpec {
 /// criterion's divergence verdict when one diverged (the first in the
 /// spec's order); else what the criterion finds.
 pub fn evaluate_spec(spec: &ClaimSpec, runs: &[RunFacts]) -> Claim {
-    let claim = |measured: String, verdict: Verdict, reason: String| Claim {
+    let claim = |criterion: String, measured: String, verdict: Verdict, reason: String| Claim {
         id: spec.id.clone(),
         statement: spec.statement.clone(),
-        criterion: spec.criterion.text.clone(),
+        criterion,
         measured,
         verdict,
         reason,
+        axes: None,
     };
     let mut needed = Vec::with_capacity(spec.runs.len());
     for id in &spec.runs {
@@ -107,6 +174,7 @@ pub fn evaluate_spec(spec: &ClaimSpec, runs: &[RunFacts]) -> Claim {
             Some(run) => needed.push(run),
             None => {
                 return claim(
+                    spec.criterion.text.clone(),
                     "—".into(),
                     Verdict::NotEvaluated,
                     format!("run {name} was not made"),
@@ -114,6 +182,7 @@ pub fn evaluate_spec(spec: &ClaimSpec, runs: &[RunFacts]) -> Claim {
             }
         }
     }
+    let criterion = spec.criterion.text_for(&needed);
     let mut completed = Vec::with_capacity(needed.len());
     for run in needed {
         match run.metrics() {
@@ -129,12 +198,15 @@ pub fn evaluate_spec(spec: &ClaimSpec, runs: &[RunFacts]) -> Claim {
                 } else {
                     why.clone()
                 };
-                return claim(why, verdict, reason);
+                return claim(criterion, why, verdict, reason);
             }
         }
     }
     let f = (spec.criterion.judge)(&completed);
-    claim(f.measured, f.verdict, f.reason)
+    Claim {
+        axes: f.axes,
+        ..claim(criterion, f.measured, f.verdict, f.reason)
+    }
 }
 
 /// Evaluates every claim of `half` on `runs` (looked up by name), in the
@@ -158,10 +230,14 @@ fn run(half: Half, case: u8, mission: Mission) -> RunId {
 /// The tracking criterion of `mission` on one run.
 fn tracking(mission: Mission) -> Criterion {
     Criterion::new(tracking_criterion(mission), |r| {
-        let fails = tracking_failures_of(&r[0].facts.scenario, r[0].metrics);
-        Finding::judged(fails.is_empty(), bounds_and_rms(r[0].metrics), || {
-            fails.join("; ")
-        })
+        let fails = tracking_failures_by_axis(&r[0].facts.scenario, r[0].metrics);
+        Finding::per_axis(
+            fails.each_ref().map(Vec::is_empty),
+            AxisRule::Every,
+            true,
+            bounds_and_rms(r[0].metrics),
+            || fails.concat().join("; "),
+        )
     })
 }
 
@@ -202,10 +278,14 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                     tracking_criterion(mission)
                 ),
                 |r| {
-                    let fails = tracking_failures_of(&r[0].facts.scenario, r[0].metrics);
-                    Finding::judged(!fails.is_empty(), bounds_and_rms(r[0].metrics), || {
-                        "the LQR tracks within the criterion on every axis".into()
-                    })
+                    let fails = tracking_failures_by_axis(&r[0].facts.scenario, r[0].metrics);
+                    Finding::per_axis(
+                        fails.each_ref().map(|f| !f.is_empty()),
+                        AxisRule::Some,
+                        true,
+                        bounds_and_rms(r[0].metrics),
+                        || "the LQR tracks within the criterion on every axis".into(),
+                    )
                 },
             )
             .holding_if_diverged(),
@@ -222,19 +302,32 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                 runs: vec![run(half, 1, mission), run(half, 2, mission)],
                 criterion: Criterion::new(
                     format!(
-                        "on some axis, rms error of Case 2 ≥ {} × that of Case 1",
+                        "every axis (the paper states it of the attitude, not of one axis): rms error of Case 2 ≥ {} × that of Case 1",
                         num(INCREASE_FACTOR)
                     ),
                     |r| {
                         let (a1, a2) = (r[0].metrics.axes.as_array(), r[1].metrics.axes.as_array());
                         let ratios: [f64; 3] =
                             std::array::from_fn(|i| a2[i].rms_err_deg / a1[i].rms_err_deg);
-                        let ok =
-                            (0..3).any(|i| a2[i].rms_err_deg >= INCREASE_FACTOR * a1[i].rms_err_deg);
-                        Finding::judged(
+                        let ok: [bool; 3] = std::array::from_fn(|i| {
+                            a2[i].rms_err_deg >= INCREASE_FACTOR * a1[i].rms_err_deg
+                        });
+                        Finding::per_axis(
                             ok,
+                            AxisRule::Every,
+                            true,
                             format!("rms Case 2 / Case 1: {}", per_axis(ratios, "")),
-                            || "Case 2's errors are about Case 1's: the literal design barely reacts within 30 s, with or without the disturbance".into(),
+                            || {
+                                let short: Vec<String> = (0..3)
+                                    .filter(|&i| !ok[i])
+                                    .map(|i| format!("{} {}×", AXIS_WORDS[i], num(ratios[i])))
+                                    .collect();
+                                format!(
+                                    "Case 2's rms error is below {}× Case 1's on {}",
+                                    num(INCREASE_FACTOR),
+                                    short.join(", ")
+                                )
+                            },
                         )
                     },
                 ),
@@ -296,42 +389,41 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                 mission.words()
             ),
             runs: vec![case3],
-            criterion: Criterion::new(
-                format!(
-                    "every axis: rms(Δ̂ − w·scale) ≤ {} % of rms(w·scale), w·scale the disturbance in the units of u: scale 1 for w at the input, 1/(J·V) of the true vehicle for w a torque in N·m (from timeseries.csv)",
-                    num(100.0 * ESTIMATE_TOLERANCE)
-                ),
-                move |r| {
-                    let Some(v) = r[0].vs_w else {
-                        return Finding {
-                            measured: "—".into(),
-                            verdict: Verdict::NotEvaluated,
-                            reason: "nothing was recorded".into(),
-                        };
+            criterion: Criterion::new(dhat_w_text(None), move |r| {
+                let Some(v) = r[0].vs_w else {
+                    return Finding {
+                        measured: "—".into(),
+                        verdict: Verdict::NotEvaluated,
+                        reason: "nothing was recorded".into(),
+                        axes: None,
                     };
-                    let rel: [f64; 3] = std::array::from_fn(|i| v.rms_dhat_minus_w[i] / v.rms_w[i]);
-                    let ok = (0..3).all(|i| v.rms_dhat_minus_w[i] <= ESTIMATE_TOLERANCE * v.rms_w[i]);
-                    Finding::judged(
-                        ok,
+                };
+                let smoothed: [f64; 3] = std::array::from_fn(|i| v.rms_smoothed_diff[i] / v.rms_w[i]);
+                let raw: [f64; 3] = std::array::from_fn(|i| v.rms_dhat_minus_w[i] / v.rms_w[i]);
+                // Written so that a NaN fails.
+                let ok: [bool; 3] = std::array::from_fn(|i| {
+                    v.rms_smoothed_diff[i] <= ESTIMATE_TOLERANCE * v.rms_w[i]
+                });
+                Finding::per_axis(
+                    ok,
+                    AxisRule::Every,
+                    true,
+                    format!(
+                        "{} s averages, rms(⟨Δ̂⟩ − ⟨w_u⟩)/rms(w_u): {}; raw samples, rms(Δ̂ − w_u)/rms(w_u) (informative, sensor noise included): {}",
+                        num(SMOOTHING_S),
+                        per_axis(smoothed.map(|x| 100.0 * x), " %"),
+                        per_axis(raw.map(|x| 100.0 * x), " %")
+                    ),
+                    || {
                         format!(
-                            "rms(Δ̂ − w)/rms(w): {}; low-frequency part ({} s moving average of both, informative): {}",
-                            per_axis(rel.map(|x| 100.0 * x), " %"),
-                            num(SMOOTHING_S),
-                            per_axis(
-                                std::array::from_fn(|i| 100.0 * v.rms_smoothed_diff[i] / v.rms_w[i]),
-                                " %"
-                            )
-                        ),
-                        || {
-                            format!(
-                                "{}{}",
-                                worst_axis_reason(rel, "w"),
-                                estimate_note(&r[0].facts.scenario, mission)
-                            )
-                        },
-                    )
-                },
-            ),
+                            "{}{}",
+                            worst_axis_reason(smoothed, "averaged estimation error", "w_u"),
+                            estimate_note(&r[0].facts.scenario, mission)
+                        )
+                    },
+                )
+            })
+            .described(|runs| dhat_w_text(Some(&runs[0].scenario))),
         });
 
         // Δ̂ against the true Δ (the project's yardstick, PAPER-NOTES).
@@ -351,11 +443,13 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                     let a = r[0].metrics.axes.as_array();
                     let rel: [f64; 3] =
                         std::array::from_fn(|i| a[i].dob_estimate_rms / a[i].delta_rms);
-                    let ok = a
-                        .iter()
-                        .all(|x| x.dob_estimate_rms <= ESTIMATE_TOLERANCE * x.delta_rms);
-                    Finding::judged(
+                    let ok: [bool; 3] = std::array::from_fn(|i| {
+                        a[i].dob_estimate_rms <= ESTIMATE_TOLERANCE * a[i].delta_rms
+                    });
+                    Finding::per_axis(
                         ok,
+                        AxisRule::Every,
+                        true,
                         format!(
                             "rms(Δ̂ − Δ)/rms(Δ): {}",
                             per_axis(rel.map(|x| 100.0 * x), " %")
@@ -363,7 +457,7 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                         || {
                             format!(
                                 "{}{}",
-                                worst_axis_reason(rel, "Δ"),
+                                worst_axis_reason(rel, "rms estimation error", "Δ"),
                                 estimate_note(&r[0].facts.scenario, mission)
                             )
                         },
@@ -395,10 +489,12 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                     let rms_ratio: [f64; 3] =
                         std::array::from_fn(|i| a2[i].rms_err_deg / a3[i].rms_err_deg);
                     let mut fails = Vec::new();
+                    let mut ok = [true; 3];
                     for i in 0..3 {
                         let bound_ok = a2[i].ultimate_bound_deg
                             >= IMPROVEMENT_FACTOR * a3[i].ultimate_bound_deg;
                         let rms_ok = a2[i].rms_err_deg >= IMPROVEMENT_FACTOR * a3[i].rms_err_deg;
+                        ok[i] = bound_ok && rms_ok;
                         if !bound_ok {
                             fails.push(format!(
                                 "{} bound ratio {}",
@@ -414,8 +510,10 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                             ));
                         }
                     }
-                    Finding::judged(
-                        fails.is_empty(),
+                    Finding::per_axis(
+                        ok,
+                        AxisRule::Every,
+                        true,
                         format!(
                             "Case 2 / Case 3 bound: {}; rms: {}",
                             per_axis(bound_ratio, ""),
@@ -505,8 +603,10 @@ pub fn specs(half: Half) -> Vec<ClaimSpec> {
                 ),
                 |r| {
                     let b = r[0].metrics.axes.as_array().map(|a| a.ultimate_bound_deg);
-                    Finding::judged(
-                        (0..3).all(|i| b[i] <= PAPER_BOUNDS_DEG[i]),
+                    Finding::per_axis(
+                        std::array::from_fn(|i| b[i] <= PAPER_BOUNDS_DEG[i]),
+                        AxisRule::Every,
+                        true,
                         format!("bound {}", per_axis(b, "°")),
                         || "bounds above the paper's with w as a torque".into(),
                     )
@@ -524,12 +624,13 @@ fn pays_off(r: &[Completed<'_>]) -> Finding {
     let ratio: [f64; 3] =
         std::array::from_fn(|i| a2[i].ultimate_bound_deg / a3[i].ultimate_bound_deg);
     let inside = 1.0 - r[1].metrics.rotor_limit_fraction;
-    let short: Vec<usize> = (0..3)
-        .filter(|&i| ratio[i] < PAYOFF_FACTOR || ratio[i].is_nan())
-        .collect();
-    let ok = short.is_empty() && inside >= ROTORS_INSIDE_MIN;
-    Finding::judged(
-        ok,
+    // Written so that a NaN fails.
+    let axis_ok: [bool; 3] = std::array::from_fn(|i| ratio[i] >= PAYOFF_FACTOR);
+    let short: Vec<usize> = (0..3).filter(|&i| !axis_ok[i]).collect();
+    Finding::per_axis(
+        axis_ok,
+        AxisRule::Every,
+        inside >= ROTORS_INSIDE_MIN,
         format!(
             "Case 2 / Case 3 bound: {}; Case 3 rotors inside {} % of the steps",
             per_axis(ratio, ""),
@@ -570,4 +671,67 @@ fn pays_off(r: &[Completed<'_>]) -> Finding {
             why
         },
     )
+}
+
+/// The Δ̂-against-w criterion as stated for `scenario` (None: for any run):
+/// w's units follow the run's `disturbance.entry`, and the moving average's
+/// gain at the frequencies of its sine disturbances is given.
+fn dhat_w_text(scenario: Option<&Scenario>) -> String {
+    let units = match scenario.map(|s| s.disturbance.entry) {
+        Some(Entry::Input) => "w enters at the input (`entry = \"input\"`), so w_u = w".to_owned(),
+        Some(Entry::Torque) => {
+            "w is a torque in N·m (`entry = \"torque\"`), so w_u = w/(J·V) with the true J and V"
+                .to_owned()
+        }
+        None => "w_u = w for w at the input, w/(J·V) of the true vehicle for w a torque in N·m"
+            .to_owned(),
+    };
+    let pass = scenario
+        .and_then(|s| {
+            s.disturbance
+                .sine
+                .iter()
+                .flat_map(|sine| {
+                    (0..3)
+                        .filter(|&i| sine.amplitude[i] != 0.0)
+                        .map(|i| sine.frequency_rad_s[i].abs())
+                })
+                .reduce(f64::max)
+        })
+        .map(|omega| {
+            let noisy = scenario.is_some_and(|s| {
+                let n = &s.sensors;
+                n.attitude_noise_std_rad
+                    .iter()
+                    .chain(&n.gyro_noise_std_rad_s)
+                    .any(|&x| x > 0.0)
+            });
+            format!(
+                " (it passes w's sines, up to {} rad/s, with gain ≥ {}{})",
+                num(omega),
+                num(moving_average_gain(omega, SMOOTHING_S)),
+                if noisy {
+                    ", and averages out the sensor noise"
+                } else {
+                    ""
+                }
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "every axis: rms(⟨Δ̂⟩ − ⟨w_u⟩) ≤ {} % of rms(w_u), ⟨·⟩ the {} s moving average{pass}; {units} (from timeseries.csv)",
+        num(100.0 * ESTIMATE_TOLERANCE),
+        num(SMOOTHING_S)
+    )
+}
+
+/// The gain of a moving average over `window_s` at `omega_rad_s`:
+/// |sin(ωT/2)/(ωT/2)|.
+pub fn moving_average_gain(omega_rad_s: f64, window_s: f64) -> f64 {
+    let x = 0.5 * omega_rad_s * window_s;
+    if x == 0.0 {
+        1.0
+    } else {
+        (x.sin() / x).abs()
+    }
 }

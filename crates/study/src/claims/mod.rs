@@ -13,13 +13,17 @@
 //! |---|---|---|
 //! | Case 1 "excellent attitude tracking"; Case 3 "good steady-state" / "excellent dynamical tracking" | `tracking` | [`tracking_failures`]: on every axis the ultimate bound is below [`TRACK_BOUND_DEG`]; aggressive: rms error below [`TRACK_RMS_FRACTION`] of the square-wave amplitude; hover with an initial error: ultimate bound below [`TRACK_HOVER_FRACTION`] of it |
 //! | Case 2 "unable to sufficiently track" | `insufficient` | the tracking criterion fails on at least one axis |
-//! | Case 2 "the attitude tracking errors are increased" (vs Case 1) | `increased` | on some axis Case 2's rms error is at least [`INCREASE_FACTOR`] × Case 1's |
+//! | Case 2 "the attitude tracking errors are increased" (vs Case 1) | `increased` | on every axis Case 2's rms error is at least [`INCREASE_FACTOR`] × Case 1's |
 //! | Case 3 "ultimately bounded in 2·10⁻⁴°, 5·10⁻⁵°, 2·10⁻⁶°" | `bound.<axis>` | ultimate bound ≤ the paper's bound [`PAPER_BOUNDS_DEG`] |
-//! | Case 3 "Δ̂ almost similar to w" (Figs. 15, 18) | `dhat-w` | on every axis rms(Δ̂ − w) ≤ [`ESTIMATE_TOLERANCE`] · rms(w) |
+//! | Case 3 "Δ̂ almost similar to w" (Figs. 15, 18) | `dhat-w` | on every axis rms(⟨Δ̂⟩ − ⟨w⟩) ≤ [`ESTIMATE_TOLERANCE`] · rms(w), ⟨·⟩ a [`SMOOTHING_S`] moving average (w in the units of u, following the run's entry) |
 //! | Case 3 "the total disturbance is successfully estimated" | `dhat-delta` | on every axis rms(Δ̂ − Δ) ≤ [`ESTIMATE_TOLERANCE`] · rms(Δ), Δ the true total disturbance of eq. 26 (`dob_estimate_rms`, `delta_rms`) |
 //! | Case 3 "can improve the steady-state and dynamic tracking" over Case 2 | `case3-vs-case2` | on every axis Case 2's ultimate bound and rms error are each at least [`IMPROVEMENT_FACTOR`] × Case 3's |
 //! | tuned design: rotors inside their limits | `rotors` | 1 − `rotor_limit_fraction` ≥ [`ROTORS_INSIDE_MIN`] |
 //! | eq. 13 read literally (w a torque in N·m) keeps the Case 3 hover bounds | `torque-entry` | the run completes and every ultimate bound ≤ [`PAPER_BOUNDS_DEG`] |
+//!
+//! A claim the paper states of the attitude holds only if it holds on every
+//! axis ([`AxisRule::Every`]; Case 2's "unable to track" needs one failing
+//! axis, [`AxisRule::Some`]); its [`Claim::axes`] carry the three verdicts.
 //!
 //! The claims are a table ([`specs`]: one [`ClaimSpec`] per row, its id,
 //! statement, runs and [`Criterion`]) evaluated by one function
@@ -160,6 +164,10 @@ pub struct Claim {
     pub verdict: Verdict,
     /// Why it does not hold (empty when it holds).
     pub reason: String,
+    /// The verdict on each axis (roll, pitch, yaw) of a claim stated of
+    /// every axis or of some axis (see [`AxisRule`]); None for a claim
+    /// without axes, or one that was not evaluated or whose run diverged.
+    pub axes: Option<[Verdict; 3]>,
 }
 
 /// `x` with four significant digits: fixed notation for 10⁻³ ≤ |x| < 10⁵,
@@ -201,9 +209,18 @@ pub fn tracking_failures(facts: &RunFacts) -> Result<Vec<String>, String> {
 /// What fails the tracking criterion for metrics `m` of scenario `s`, one
 /// phrase per failing condition (empty when the run tracks).
 pub fn tracking_failures_of(s: &Scenario, m: &Metrics) -> Vec<String> {
-    let mut fails = Vec::new();
-    for (i, a) in m.axes.as_array().into_iter().enumerate() {
+    tracking_failures_by_axis(s, m).concat()
+}
+
+/// What fails the tracking criterion on each axis (roll, pitch, yaw) for
+/// metrics `m` of scenario `s`: one phrase per failing condition, empty on
+/// an axis that tracks.
+pub fn tracking_failures_by_axis(s: &Scenario, m: &Metrics) -> [Vec<String>; 3] {
+    let axes = m.axes.as_array();
+    std::array::from_fn(|i| {
+        let a = axes[i];
         let w = AXIS_WORDS[i];
+        let mut fails = Vec::new();
         // Written so that a NaN fails.
         let bound_ok = a.ultimate_bound_deg < TRACK_BOUND_DEG;
         if !bound_ok {
@@ -241,8 +258,8 @@ pub fn tracking_failures_of(s: &Scenario, m: &Metrics) -> Vec<String> {
                 }
             }
         }
-    }
-    fails
+        fails
+    })
 }
 
 /// The tracking criterion in words, for `mission`.
@@ -314,8 +331,8 @@ fn estimate_note(s: &Scenario, mission: Mission) -> String {
     }
 }
 
-/// "worst: yaw at 512 % of rms(w)".
-fn worst_axis_reason(rel: [f64; 3], yardstick: &str) -> String {
+/// "worst axis yaw: rms estimation error 512 % of rms(w)".
+fn worst_axis_reason(rel: [f64; 3], what: &str, yardstick: &str) -> String {
     let mut worst = 0;
     for i in 1..3 {
         if rel[i] > rel[worst] || rel[worst].is_nan() {
@@ -323,7 +340,7 @@ fn worst_axis_reason(rel: [f64; 3], yardstick: &str) -> String {
         }
     }
     format!(
-        "worst axis {}: rms estimation error {} % of rms({yardstick})",
+        "worst axis {}: {what} {} % of rms({yardstick})",
         AXIS_WORDS[worst],
         num(100.0 * rel[worst])
     )
@@ -350,9 +367,9 @@ pub fn criteria_text() -> Vec<String> {
             num(PAPER_BOUNDS_DEG[2])
         ),
         format!(
-            "**Δ̂ almost similar to w** (Figs. 15, 18, the paper's comparison): on every axis rms(Δ̂ − w_u) ≤ {} % of rms(w_u), over the recorded samples (`timeseries.csv`), w_u = w·scale the disturbance in the units of u. With w entering at the input the scale is 1: the plant sees 1.9·V^N·(u + w), so Δ = 0.9·u + 1.9·w + (nonlinear terms and −(V^N)⁻¹·r̈), and a loop that compensates Δ (u ≈ −Δ) has Δ ≈ w. For w a torque in N·m the scale is 1/(J·V) of the true vehicle (the input that produces that torque, divided alike). The measured column adds, for information only, the same ratio after a {} s moving average of both signals: with sensor noise, Δ (and so Δ̂) holds (V/V^N − 1)·u of the noise-driven input, which no w has.",
-            num(100.0 * ESTIMATE_TOLERANCE),
-            num(SMOOTHING_S)
+            "**Δ̂ almost similar to w** (Figs. 15, 18, the paper's comparison): on every axis rms(⟨Δ̂⟩ − ⟨w_u⟩) ≤ {tol} % of rms(w_u), over the recorded samples (`timeseries.csv`), ⟨·⟩ a trailing {t} s moving average and w_u = w·scale the disturbance in the units of u. The paper's figures compare the two curves at the time scale of w (periods of seconds); a {t} s average keeps that (its gain at ω is |sin(ωT/2)/(ωT/2)|; each claim's criterion gives it at the frequencies of its run's w) and removes what no reader would call a miss: with sensor noise, Δ (and so Δ̂) holds (V/V^N − 1)·u of the noise-driven input, which no w has, and on the raw samples that noise alone can dominate the ratio. The ratio on the raw samples is in the measured column, for information. Units: with w entering at the input the scale is 1: the plant sees 1.9·V^N·(u + w), so Δ = 0.9·u + 1.9·w + (nonlinear terms and −(V^N)⁻¹·r̈), and a loop that compensates Δ (u ≈ −Δ) has Δ ≈ w. For w a torque in N·m (`entry = \"torque\"`, the tuned runs) the scale is 1/(J·V) of the true vehicle (the input that produces that torque, divided alike); each claim's criterion names the entry of its run.",
+            tol = num(100.0 * ESTIMATE_TOLERANCE),
+            t = num(SMOOTHING_S)
         ),
         format!(
             "**Total disturbance successfully estimated** (the project's yardstick, PAPER-NOTES): on every axis rms(Δ̂ − Δ) ≤ {} % of rms(Δ), Δ the true total disturbance of eq. 26 (`dob_estimate_rms` / `delta_rms`).",
@@ -372,7 +389,10 @@ pub fn criteria_text() -> Vec<String> {
 }
 
 mod evaluate;
-pub use evaluate::{evaluate, evaluate_spec, specs, ClaimSpec, Completed, Criterion, Finding};
+pub use evaluate::{
+    evaluate, evaluate_spec, moving_average_gain, specs, AxisRule, ClaimSpec, Completed, Criterion,
+    Finding,
+};
 
 #[cfg(test)]
 mod verdict_tests;
@@ -417,7 +437,7 @@ mod tests {
                     scale: [1.0; 3],
                     rms_dhat_minus_w: [1.0, 1.0, 30.0],
                     rms_w: [10.0, 10.0, 100.0],
-                    rms_smoothed_diff: [0.5; 3],
+                    rms_smoothed_diff: [0.5, 0.5, 30.0],
                 }),
             },
         }

@@ -4,6 +4,8 @@
 
 use super::*;
 use crate::campaign::{preset_name, TORQUE_RUN};
+use hexadob_sim::disturbance::DisturbanceSettings;
+use hexadob_sim::Entry;
 
 /// One run's facts with the same numbers on every axis, except `bound`.
 struct Spec {
@@ -11,7 +13,7 @@ struct Spec {
     rms: f64,
     /// rms(Δ̂ − Δ) / rms(Δ).
     estimate: f64,
-    /// rms(Δ̂ − w) / rms(w).
+    /// rms(Δ̂ − w) / rms(w), raw and averaged alike.
     vs_w: f64,
     rotor_limit_fraction: f64,
 }
@@ -31,7 +33,7 @@ fn facts(name: &str, s: &Spec) -> RunFacts {
             scale: [1.0; 3],
             rms_dhat_minus_w: [100.0 * s.vs_w; 3],
             rms_w: [100.0; 3],
-            rms_smoothed_diff: [0.0; 3],
+            rms_smoothed_diff: [100.0 * s.vs_w; 3],
         });
     }
     run
@@ -154,4 +156,164 @@ fn payoff_holds_from_its_factor_with_the_rotors_inside() {
         "{}",
         saturating.reason
     );
+}
+
+/// The paper's Case 1 and Case 2 runs of `mission` with the given rms errors (bounds tiny).
+fn case1_case2(mission: Mission, rms1: [f64; 3], rms2: [f64; 3]) -> Vec<RunFacts> {
+    vec![
+        super::tests::facts(&preset_name(Half::Paper, 1, mission), [1e-6; 3], rms1),
+        super::tests::facts(&preset_name(Half::Paper, 2, mission), [1e-6; 3], rms2),
+    ]
+}
+
+fn find(claims: Vec<Claim>, id: &str) -> Claim {
+    claims.into_iter().find(|c| c.id == id).unwrap()
+}
+
+#[test]
+fn errors_increased_must_hold_on_every_axis() {
+    // Yaw up 1000-fold, roll and pitch down to a fifth: the paper's claim
+    // ("the attitude tracking errors are increased") does not hold.
+    let runs = case1_case2(Mission::Hover, [1.0, 1.0, 1e-4], [0.2, 0.2, 0.1]);
+    let c = find(evaluate(Half::Paper, &runs), "paper.case2.hover.increased");
+    assert_eq!(c.verdict, Verdict::DoesNotHold);
+    assert_eq!(
+        c.axes,
+        Some([Verdict::DoesNotHold, Verdict::DoesNotHold, Verdict::Holds])
+    );
+    assert_eq!(
+        c.reason,
+        "Case 2's rms error is below 1.100× Case 1's on roll 0.2000×, pitch 0.2000×"
+    );
+    // Every axis at exactly the factor: holds, on every axis.
+    let runs = case1_case2(
+        Mission::Hover,
+        [1.0; 3],
+        [INCREASE_FACTOR, INCREASE_FACTOR, 2.0],
+    );
+    let c = find(evaluate(Half::Paper, &runs), "paper.case2.hover.increased");
+    assert_eq!(c.verdict, Verdict::Holds, "{}", c.measured);
+    assert_eq!(c.axes, Some([Verdict::Holds; 3]));
+    assert!(c.reason.is_empty());
+}
+
+#[test]
+fn unable_to_track_needs_one_failing_axis_and_shows_each() {
+    // Case 2 hover: roll's bound 0.5° fails the 0.1° criterion, the others track.
+    let mut runs = case1_case2(Mission::Hover, [1.0; 3], [1.0; 3]);
+    runs[1] = super::tests::facts("paper-case2-hover", [0.5, 0.01, 0.01], [0.1; 3]);
+    let c = find(
+        evaluate(Half::Paper, &runs),
+        "paper.case2.hover.insufficient",
+    );
+    assert_eq!(c.verdict, Verdict::Holds);
+    assert_eq!(
+        c.axes,
+        Some([Verdict::Holds, Verdict::DoesNotHold, Verdict::DoesNotHold])
+    );
+    runs[1] = super::tests::facts("paper-case2-hover", [0.01; 3], [0.1; 3]);
+    let c = find(
+        evaluate(Half::Paper, &runs),
+        "paper.case2.hover.insufficient",
+    );
+    assert_eq!(c.verdict, Verdict::DoesNotHold);
+    assert_eq!(c.axes, Some([Verdict::DoesNotHold; 3]));
+}
+
+/// Case 3 hover of `half` whose Δ̂ misses w by `raw` on the raw samples and
+/// by `smoothed` after the moving average (shares of rms(w), per axis).
+fn dhat_w(half: Half, raw: [f64; 3], smoothed: [f64; 3]) -> Claim {
+    let name = preset_name(half, 3, Mission::Hover);
+    let mut run = super::tests::facts(&name, [1e-6; 3], [1e-6; 3]);
+    if let Outcome::Completed { vs_w, .. } = &mut run.outcome {
+        *vs_w = Some(VsW {
+            scale: [1.0; 3],
+            rms_dhat_minus_w: raw.map(|x| 8.0 * x),
+            rms_w: [8.0; 3],
+            rms_smoothed_diff: smoothed.map(|x| 8.0 * x),
+        });
+    }
+    run.scenario.disturbance = DisturbanceSettings::eq48();
+    if half == Half::Tuned {
+        run.scenario.disturbance.entry = Entry::Torque;
+    }
+    find(
+        evaluate(half, &[run]),
+        &format!("{}.case3.hover.dhat-w", half.id()),
+    )
+}
+
+#[test]
+fn dhat_w_is_judged_on_the_averaged_signals_per_axis() {
+    // Noise makes the raw ratio 275 %; averaged, 7.9 %: the claim holds.
+    let c = dhat_w(Half::Tuned, [2.75, 1.5, 0.5], [0.079, 0.043, 0.1]);
+    assert_eq!(c.verdict, Verdict::Holds, "{}", c.measured);
+    assert_eq!(c.axes, Some([Verdict::Holds; 3]));
+    assert!(
+        c.measured.starts_with(
+            "0.2000 s averages, rms(⟨Δ̂⟩ − ⟨w_u⟩)/rms(w_u): roll 7.900 %, pitch 4.300 %, yaw 10.00 %; raw samples"
+        ),
+        "{}",
+        c.measured
+    );
+    // At the tolerance: holds; just above it on yaw: does not, on yaw only,
+    // however good the raw samples look.
+    let c = dhat_w(Half::Paper, [0.0; 3], [0.1, ESTIMATE_TOLERANCE, 0.1]);
+    assert_eq!(c.verdict, Verdict::Holds);
+    let c = dhat_w(
+        Half::Paper,
+        [0.0; 3],
+        [0.1, 0.1, ESTIMATE_TOLERANCE * (1.0 + 1e-9)],
+    );
+    assert_eq!(c.verdict, Verdict::DoesNotHold);
+    assert_eq!(
+        c.axes,
+        Some([Verdict::Holds, Verdict::Holds, Verdict::DoesNotHold])
+    );
+    assert!(
+        c.reason
+            .starts_with("worst axis yaw: averaged estimation error 20.00 % of rms(w_u)"),
+        "{}",
+        c.reason
+    );
+    // NaN fails.
+    let c = dhat_w(Half::Paper, [0.0; 3], [0.1, f64::NAN, 0.1]);
+    assert_eq!(c.verdict, Verdict::DoesNotHold);
+}
+
+#[test]
+fn the_dhat_w_criterion_names_the_entry_of_its_run() {
+    let input = dhat_w(Half::Paper, [0.0; 3], [0.0; 3]).criterion;
+    assert!(
+        input.contains("w enters at the input (`entry = \"input\"`), so w_u = w"),
+        "{input}"
+    );
+    assert!(!input.contains("torque"), "{input}");
+    let torque = dhat_w(Half::Tuned, [0.0; 3], [0.0; 3]).criterion;
+    assert!(
+        torque.contains("w is a torque in N·m (`entry = \"torque\"`), so w_u = w/(J·V)"),
+        "{torque}"
+    );
+    assert!(!torque.contains("at the input"), "{torque}");
+    // w is eq. 48 (sines up to 1.2 rad/s): the average's gain there is
+    // sin(ωT/2)/(ωT/2), ωT/2 = 0.12.
+    assert!(
+        torque.contains(&format!(
+            "up to 1.200 rad/s, with gain ≥ {}",
+            num(0.12f64.sin() / 0.12)
+        )),
+        "{torque}"
+    );
+    // Not run: the text covers both entries.
+    let c = find(evaluate(Half::Tuned, &[]), "tuned.case3.hover.dhat-w");
+    assert!(c.criterion.contains("for w at the input") && c.criterion.contains("a torque"));
+}
+
+#[test]
+fn moving_average_gain_is_the_sinc() {
+    assert_eq!(moving_average_gain(0.0, 0.2), 1.0);
+    // First zero at ωT/2 = π.
+    assert!(moving_average_gain(std::f64::consts::TAU / 0.2, 0.2) < 1e-15);
+    let g = moving_average_gain(1.2, 0.2);
+    assert!((g - 0.12f64.sin() / 0.12).abs() < 1e-15);
 }
