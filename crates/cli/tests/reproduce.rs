@@ -540,8 +540,18 @@ fn check_html_reads_well(out: &Path) {
     assert!(h1 < nav, "contents after the title");
     for run in runs(Half::Tuned) {
         let img = format!("<img src=\"{run}/rotors.png\"");
-        assert!(html.contains(&img), "{img}");
-        assert!(out.join(format!("{run}/rotors.png")).is_file());
+        let rotors = read_run(&out.join(&run)).scenario.actuators.model == ActuatorModel::Rotors;
+        assert_eq!(html.contains(&img), rotors, "{img}");
+        assert_eq!(out.join(format!("{run}/rotors.png")).is_file(), rotors);
+    }
+    // The tuned gains on the paper's scenario, and every field the tuned runs change.
+    assert!(html.contains("Tuned design: the gains alone, and every other change"));
+    for field in [
+        "actuators.model",
+        "controller.q_diag",
+        "sensors.attitude_noise_std_rad",
+    ] {
+        assert!(html.contains(&format!("<code>{field}</code>")), "{field}");
     }
     assert!(html.contains("m<sup>N</sup>") && !html.contains("m^N"));
     assert!(!html.contains(">`"), "literal backticks in a link text");

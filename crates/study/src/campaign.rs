@@ -5,8 +5,11 @@
 //! `tuned-case2-aggressive`: design half, case 1–3 of section 5, mission) or
 //! the torque-entry reading of eq. 13 ([`TORQUE_RUN`]:
 //! `paper-case3-hover` with `disturbance.entry = "torque"`, w a body torque
-//! in N·m). [`campaign()`] builds the scenarios of every run of the halves
-//! asked for, in report order.
+//! in N·m), and the tuned controller on the paper's exact Case 3 scenario
+//! ([`RunId::TunedGainsOnPaper`]: `paper-case3-<mission>` with the
+//! `[controller]` of `tuned-case3-<mission>`, so that the gain change is
+//! credited alone). [`campaign()`] builds the scenarios of every run of the
+//! halves asked for, in report order.
 
 use crate::presets::{self, PresetError};
 use hexadob_sim::{Entry, Scenario};
@@ -105,6 +108,14 @@ pub enum RunId {
     /// [`TORQUE_RUN`]: `paper-case3-hover` with w a body torque (eq. 13 read
     /// literally).
     TorqueEntry,
+    /// `tuned-gains-paper-case3-<mission>`: the paper's Case 3 scenario
+    /// (ideal actuators, no sensor noise, eq. 48's w at the input) flown by
+    /// the tuned controller (the `[controller]` section of
+    /// `tuned-case3-<mission>`: weights, observer bandwidths, rate).
+    TunedGainsOnPaper {
+        /// The mission.
+        mission: Mission,
+    },
 }
 
 impl RunId {
@@ -113,7 +124,7 @@ impl RunId {
     pub fn expected_divergence(self) -> Option<&'static str> {
         match self {
             RunId::TorqueEntry => Some(TORQUE_DIVERGENCE),
-            RunId::Preset { .. } => None,
+            RunId::Preset { .. } | RunId::TunedGainsOnPaper { .. } => None,
         }
     }
 
@@ -122,11 +133,13 @@ impl RunId {
         match self {
             RunId::Preset { half, .. } => half,
             RunId::TorqueEntry => Half::Paper,
+            RunId::TunedGainsOnPaper { .. } => Half::Tuned,
         }
     }
 
     /// The runs of `half`, in report order: its cases × both missions, then
-    /// (paper only) the torque-entry run.
+    /// (paper) the torque-entry run or (tuned) its controller on the paper's
+    /// Case 3 scenario, both missions.
     pub fn of(half: Half) -> Vec<RunId> {
         let mut ids: Vec<RunId> = half
             .cases()
@@ -139,8 +152,11 @@ impl RunId {
                 })
             })
             .collect();
-        if half == Half::Paper {
-            ids.push(RunId::TorqueEntry);
+        match half {
+            Half::Paper => ids.push(RunId::TorqueEntry),
+            Half::Tuned => {
+                ids.extend(Mission::BOTH.map(|mission| RunId::TunedGainsOnPaper { mission }))
+            }
         }
         ids
     }
@@ -155,6 +171,9 @@ impl fmt::Display for RunId {
                 mission,
             } => write!(f, "{}-case{case}-{}", half.id(), mission.id()),
             RunId::TorqueEntry => f.write_str(TORQUE_RUN),
+            RunId::TunedGainsOnPaper { mission } => {
+                write!(f, "tuned-gains-paper-case3-{}", mission.id())
+            }
         }
     }
 }
@@ -181,6 +200,17 @@ impl CampaignRun {
                     "{base} with disturbance.entry = \"torque\": eq. 13 read literally, w of eq. 48 a body torque in N·m"
                 );
                 scenario.disturbance.entry = Entry::Torque;
+                scenario
+            }
+            RunId::TunedGainsOnPaper { mission } => {
+                let base = preset_name(Half::Paper, 3, mission);
+                let tuned = preset_name(Half::Tuned, 3, mission);
+                let mut scenario = presets::find(&base)?.scenario()?;
+                scenario.controller = presets::find(&tuned)?.scenario()?.controller;
+                scenario.name = id.to_string();
+                scenario.description = format!(
+                    "{base} (ideal actuators, no sensor noise) flown by the controller of {tuned}: the tuned gains credited alone"
+                );
                 scenario
             }
         };
@@ -249,7 +279,7 @@ mod tests {
     }
 
     #[test]
-    fn the_campaign_is_the_eleven_runs_of_section_5_in_report_order() {
+    fn the_campaign_is_the_thirteen_runs_of_section_5_in_report_order() {
         let names: Vec<String> = campaign(&[Half::Paper, Half::Tuned], None)
             .unwrap()
             .iter()
@@ -269,6 +299,8 @@ mod tests {
                 "tuned-case2-aggressive",
                 "tuned-case3-hover",
                 "tuned-case3-aggressive",
+                "tuned-gains-paper-case3-hover",
+                "tuned-gains-paper-case3-aggressive",
             ]
         );
         let tuned = campaign(&[Half::Tuned], None).unwrap();
@@ -294,6 +326,31 @@ mod tests {
         same.description = base.scenario.description.clone();
         same.disturbance.entry = base.scenario.disturbance.entry;
         assert_eq!(same, base.scenario);
+    }
+
+    #[test]
+    fn the_tuned_gains_run_is_the_paper_scenario_with_the_tuned_controller() {
+        for mission in Mission::BOTH {
+            let preset = |half| {
+                CampaignRun::new(RunId::Preset {
+                    half,
+                    case: 3,
+                    mission,
+                })
+                .unwrap()
+                .scenario
+            };
+            let (paper, tuned) = (preset(Half::Paper), preset(Half::Tuned));
+            let run = CampaignRun::new(RunId::TunedGainsOnPaper { mission }).unwrap();
+            assert_eq!(run.id.half(), Half::Tuned);
+            assert_eq!(run.scenario.controller, tuned.controller);
+            assert_ne!(run.scenario.controller, paper.controller);
+            let mut same = run.scenario.clone();
+            same.controller = paper.controller;
+            same.name = paper.name.clone();
+            same.description = paper.description.clone();
+            assert_eq!(same, paper);
+        }
     }
 
     #[test]

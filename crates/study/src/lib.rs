@@ -4,6 +4,7 @@
 //! |---|---|
 //! | [`presets`] | the built-in scenario files |
 //! | [`scenario_text`] | a scenario as a complete, commented TOML file (`presets show`) |
+//! | [`scenario_diff`] | two scenarios compared field by field (what the tuned runs change besides the gains) |
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
@@ -25,6 +26,7 @@ pub mod claims;
 pub mod limit;
 pub mod montecarlo;
 pub mod presets;
+pub mod scenario_diff;
 pub mod scenario_text;
 pub mod shard_env;
 pub mod shard_merge;

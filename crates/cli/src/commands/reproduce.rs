@@ -3,8 +3,9 @@
 //!
 //! Runs the six paper presets (Cases 1–3 × hover, aggressive), the
 //! torque-unit reading of eq. 13 (`paper-case3-hover` with
-//! `entry = "torque"`) and the four tuned presets (`tuned-case{2,3}-*`) in
-//! parallel (rayon; each run is independent and deterministic, results are
+//! `entry = "torque"`), the four tuned presets (`tuned-case{2,3}-*`) and
+//! the tuned controller on the paper's Case 3 scenario
+//! (`tuned-gains-paper-case3-*`) in parallel (rayon; each run is independent and deterministic, results are
 //! collected in list order, so nothing but wall times depends on the number
 //! of threads), and writes into DIR (default `out/reproduce`, checked before
 //! the runs and written as [`crate::out_dir`] describes: only files of
@@ -49,7 +50,8 @@ use std::time::Instant;
 pub enum Only {
     /// The paper's literal design: Cases 1–3 and the torque-unit reading.
     Paper,
-    /// The tuned design: `tuned-case{2,3}-{hover,aggressive}`.
+    /// The tuned design: `tuned-case{2,3}-{hover,aggressive}` and
+    /// `tuned-gains-paper-case3-{hover,aggressive}`.
     Tuned,
 }
 

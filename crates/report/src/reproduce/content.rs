@@ -61,7 +61,7 @@ pub struct ReportInput<'a> {
     pub runs_wall_s: f64,
 }
 
-fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
+pub(super) fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
     runs.iter().find(|r| r.facts.name == name)
 }
 
@@ -108,6 +108,8 @@ pub fn build(input: &ReportInput<'_>) -> Document {
         if half == Half::Paper {
             torque_section(&mut doc, input);
             super::authority::authority_section(&mut doc, input);
+        } else {
+            super::gains_alone::gains_alone_section(&mut doc, input);
         }
         claims_section(&mut doc, input, half);
     }
@@ -315,7 +317,7 @@ fn capitalised(word: &str) -> String {
 
 /// The metrics of a run: two tables whose second column names the key in
 /// the run's `metrics.json` (or the derived quantity), or the divergence.
-fn metrics_block(doc: &mut Document, run: &RunRecord) {
+pub(super) fn metrics_block(doc: &mut Document, run: &RunRecord) {
     let name = &run.facts.name;
     doc.heading(
         4,

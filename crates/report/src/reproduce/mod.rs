@@ -6,6 +6,7 @@
 //! | module | holds |
 //! |---|---|
 //! | [`content`] | the report's text, tables and figures, built from the runs; `claims.json` |
+//! | `gains_alone` | the tuned controller on the paper's Case 3 scenario, and every field the tuned runs change |
 //! | `authority` | the paper runs' inputs beside what six real rotors give |
 //! | `parameters` | its parameter section: Tables 1–2 as run, K, poles, δ_G |
 //! | [`paper_figures`] | the figures in the paper's layout (Figs. 5–18) |
@@ -13,6 +14,7 @@
 
 mod authority;
 pub mod content;
+mod gains_alone;
 pub mod paper_figures;
 mod parameters;
 pub mod summary;
