@@ -392,6 +392,16 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
             figures += 1;
         }
     }
+    // Bode plots of each design's Case 3 hover run.
+    for (made, half) in [(paper, "paper"), (tuned, "tuned")] {
+        let stem = out.join("figures").join(format!("bode-{half}"));
+        assert_eq!(stem.with_extension("svg").is_file(), made, "bode-{half}");
+        if made {
+            assert_svg(&stem.with_extension("svg"));
+            assert_png(&stem.with_extension("png"));
+            figures += 1;
+        }
+    }
 
     // The HTML report is self-contained, with every figure inlined.
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();

@@ -7,8 +7,13 @@ use crate::figure::Panel;
 pub(crate) const HUGE: f64 = 1e100;
 
 /// Whether a point can be drawn on a panel.
-pub(crate) fn drawable(x: f64, y: f64, y_log: bool) -> bool {
-    x.is_finite() && y.is_finite() && x.abs() < HUGE && y.abs() < HUGE && (!y_log || y > 0.0)
+pub(crate) fn drawable(x: f64, y: f64, x_log: bool, y_log: bool) -> bool {
+    x.is_finite()
+        && y.is_finite()
+        && x.abs() < HUGE
+        && y.abs() < HUGE
+        && (!y_log || y > 0.0)
+        && (!x_log || x > 0.0)
 }
 
 /// Running minimum and maximum.
@@ -42,7 +47,7 @@ pub(crate) fn panel_extent(panel: &Panel) -> (Span, Span) {
     let (mut xe, mut ye) = (Extent::EMPTY, Extent::EMPTY);
     for s in &panel.series {
         for (&x, &y) in s.x.iter().zip(&s.y) {
-            if drawable(x, y, panel.y_log) {
+            if drawable(x, y, panel.x_log, panel.y_log) {
                 xe.add(x);
                 ye.add(y);
             }

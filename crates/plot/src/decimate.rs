@@ -163,7 +163,7 @@ mod tests {
         let xs = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         let ys = [1.0, f64::NAN, 2.0, 3.0, f64::INFINITY, 4.0];
         let grid = PixelGrid {
-            drawable: |x: f64, y: f64| drawable(x, y, false),
+            drawable: |x: f64, y: f64| drawable(x, y, false, false),
             column: |x: f64| (x * 100.0).floor() as i64,
             to_px: |x: f64, y: f64| ((x * 100.0) as i32, (y * 100.0) as i32),
         };

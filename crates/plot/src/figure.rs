@@ -155,6 +155,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Logarithmic y axis (for |error| plots); points with y ≤ 0 are skipped.
     pub y_log: bool,
+    /// Logarithmic x axis (frequency responses); points with x ≤ 0 are
+    /// skipped, and the axis spans whole decades like a log y axis.
+    pub x_log: bool,
     /// An x interval `(from, to)` shaded light grey behind the data (a
     /// window the caption explains, e.g. where an ultimate bound is taken);
     /// clipped to the x axis, and not drawn if empty there.
@@ -174,6 +177,7 @@ impl Panel {
             y_label: y_label.into(),
             series: Vec::new(),
             y_log: false,
+            x_log: false,
             shade_x: None,
         }
     }
@@ -193,6 +197,13 @@ impl Panel {
     /// The panel with a logarithmic y axis.
     pub fn log_y(mut self) -> Self {
         self.y_log = true;
+        self
+    }
+
+    /// The panel with a logarithmic x axis (`(a..b).log_scale()` in
+    /// plotters' terms), e.g. frequency in a Bode plot.
+    pub fn log_x(mut self) -> Self {
+        self.x_log = true;
         self
     }
 }

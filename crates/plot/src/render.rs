@@ -281,11 +281,13 @@ pub(crate) fn legend_needs_outside(
     if aw <= 0 || ah <= 0 {
         return false;
     }
-    let y_log = panel.y_log;
+    let (x_log, y_log) = (panel.x_log, panel.y_log);
     let scale_y = |v: f64| if y_log { v.log10() } else { v };
+    let scale_x = |v: f64| if x_log { v.log10() } else { v };
     let (y0, y1) = (scale_y(y.0), scale_y(y.1));
+    let (x0, x1) = (scale_x(x.0), scale_x(x.1));
     let to_px = |xv: f64, yv: f64| {
-        let fx = (xv - x.0) / (x.1 - x.0);
+        let fx = (scale_x(xv) - x0) / (x1 - x0);
         let fy = (y1 - scale_y(yv)) / (y1 - y0);
         (
             ax + (fx * f64::from(aw)).round() as i32,
@@ -293,7 +295,7 @@ pub(crate) fn legend_needs_outside(
         )
     };
     let grid = PixelGrid {
-        drawable: |xv: f64, yv: f64| drawable(xv, yv, y_log),
+        drawable: |xv: f64, yv: f64| drawable(xv, yv, x_log, y_log),
         column: |xv: f64| i64::from(to_px(xv, y.1).0),
         to_px,
     };
@@ -313,8 +315,16 @@ pub(crate) fn layout_panel(
     let (xe, ye) = panel_extent(panel);
     let n_x = (cell_w / 120).clamp(3, 10) as usize;
     let n_y = (cell_h / 60).clamp(3, 8) as usize;
-    let x = round_out_to_ticks(x_axis_range(xe), n_x);
-    let x_ticks = RangedCoordf64::from(x.0..x.1).key_points(BoldPoints(n_x));
+    let (x, x_ticks, x_format) = if panel.x_log {
+        let x = log_axis_range(xe);
+        let coord: LogCoord<f64> = (x.0..x.1).log_scale().into();
+        (x, coord.key_points(BoldPoints(n_x)), TickFormat::Log)
+    } else {
+        let x = round_out_to_ticks(x_axis_range(xe), n_x);
+        let ticks = RangedCoordf64::from(x.0..x.1).key_points(BoldPoints(n_x));
+        let format = TickFormat::linear(&ticks);
+        (x, ticks, format)
+    };
     let (y, y_ticks, y_format) = if panel.y_log {
         let y = log_axis_range(ye);
         let coord: LogCoord<f64> = (y.0..y.1).log_scale().into();
@@ -325,7 +335,6 @@ pub(crate) fn layout_panel(
         let format = TickFormat::linear(&ticks);
         (y, ticks, format)
     };
-    let x_format = TickFormat::linear(&x_ticks);
 
     // Label areas sized to the actual tick labels.
     let tick_font = font(m.tick);
@@ -389,35 +398,29 @@ pub(crate) fn draw_panel<DB: DrawingBackend>(
     target: Target,
     m: &Metrics,
 ) -> Result<(), String> {
-    let x = RangedCoordf64::from(layout.x.0..layout.x.1);
-    let (y0, y1) = layout.y;
-    if panel.y_log {
-        let y: LogCoord<f64> = (y0..y1).log_scale().into();
-        draw_panel_on(cell, panel, layout, target, m, x, y)
-    } else {
-        draw_panel_on(
-            cell,
-            panel,
-            layout,
-            target,
-            m,
-            x,
-            RangedCoordf64::from(y0..y1),
-        )
+    let ((x0, x1), (y0, y1)) = (layout.x, layout.y);
+    let log = |a: f64, b: f64| -> LogCoord<f64> { (a..b).log_scale().into() };
+    let lin = |a: f64, b: f64| RangedCoordf64::from(a..b);
+    match (panel.x_log, panel.y_log) {
+        (false, false) => draw_panel_on(cell, panel, layout, target, m, lin(x0, x1), lin(y0, y1)),
+        (false, true) => draw_panel_on(cell, panel, layout, target, m, lin(x0, x1), log(y0, y1)),
+        (true, false) => draw_panel_on(cell, panel, layout, target, m, log(x0, x1), lin(y0, y1)),
+        (true, true) => draw_panel_on(cell, panel, layout, target, m, log(x0, x1), log(y0, y1)),
     }
 }
 
-pub(crate) fn draw_panel_on<DB, Y>(
+pub(crate) fn draw_panel_on<DB, X, Y>(
     cell: &DrawingArea<DB, Shift>,
     panel: &Panel,
     layout: &Layout,
     target: Target,
     m: &Metrics,
-    x: RangedCoordf64,
+    x: X,
     y: Y,
 ) -> Result<(), String>
 where
     DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let mut builder = ChartBuilder::on(cell);
@@ -469,10 +472,10 @@ where
     // Columns must be exactly the ones plotters draws in: buckets that
     // straddle two drawn columns turn clean vertical strokes into slanted
     // ones, which doubles the pixels (and time) for noisy data.
-    let y_log = panel.y_log;
+    let (x_log, y_log) = (panel.x_log, panel.y_log);
     let y_any = layout.y.1;
     let grid = PixelGrid {
-        drawable: |x: f64, y: f64| drawable(x, y, y_log),
+        drawable: |x: f64, y: f64| drawable(x, y, x_log, y_log),
         column: |x: f64| i64::from(chart.backend_coord(&(x, y_any)).0),
         to_px: |x: f64, y: f64| chart.backend_coord(&(x, y)),
     };

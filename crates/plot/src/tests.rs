@@ -471,3 +471,49 @@ fn time_axes_end_on_their_last_tick() {
     assert_eq!(round_out_to_ticks((0.0, 30.0), 6), (0.0, 30.0));
     assert_eq!(round_out_to_ticks((0.001, 10.0), 6), (0.0, 10.0));
 }
+
+#[test]
+fn log_x_axis_has_decade_ticks_and_skips_non_positive_x() {
+    // |G(jω)| of eq. 29 with g = 1 from 10⁻² to 10² rad/s, in dB, plus points
+    // at ω = 0 and ω < 0 that a log axis cannot place.
+    let mut omega: Vec<f64> = (0..=80)
+        .map(|i| 10f64.powf(-2.0 + 0.05 * f64::from(i)))
+        .collect();
+    omega.extend([0.0, -1.0]);
+    let db: Vec<f64> = omega
+        .iter()
+        .map(|w| -10.0 * (1.0 + w * w).log10() * 2.0)
+        .collect();
+    let panel = Panel::new("|G|", "ω [rad/s]", "|G| [dB]")
+        .log_x()
+        .with_series(Series::new(
+            "G",
+            omega.clone(),
+            db.clone(),
+            LineStyle::solid(Color::Blue),
+        ));
+    let figure = Figure::new("Bode", 1, vec![panel.clone()]);
+    let svg = render_svg(&figure).unwrap();
+    assert_well_formed(&svg);
+    for tick in ["0.01", "0.1", "1", "10", "100"] {
+        assert!(
+            svg.contains(&format!("{tick}\n</text>")),
+            "tick {tick} missing"
+        );
+    }
+    // The same panel on a linear x axis has no decade ticks below 1 but 0.
+    let linear = Figure::new(
+        "Bode",
+        1,
+        vec![Panel {
+            x_log: false,
+            ..panel
+        }],
+    );
+    let lin_svg = render_svg(&linear).unwrap();
+    assert!(!lin_svg.contains("0.01\n</text>"));
+    // The PNG renders too, and the log axis spans whole decades of the positive x.
+    assert!(!render_png(&figure).unwrap().is_empty());
+    let (xe, _) = crate::axes::panel_extent(&figure.panels[0]);
+    assert_eq!(xe.map(|(lo, _)| lo), Some(0.01));
+}

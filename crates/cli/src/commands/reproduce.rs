@@ -15,7 +15,8 @@
 //!   `metrics.json`, `scenario.toml`, figures); for a run that diverged,
 //!   `scenario.toml` and `outcome.json`;
 //! - `figures/figNN.{svg,png}`: Figs. 5–18 in the paper's layout
-//!   (`tuned-figNN` for the tuned design);
+//!   (`tuned-figNN` for the tuned design), and `figures/bode-{paper,tuned}`:
+//!   G(s) of eq. 29 and the loop's |S|, |T| per axis;
 //! - `report.md`, `report.html` (self-contained) and `claims.json`.
 //!
 //! A divergence is a result (reported, with its time and reason), not a
@@ -28,10 +29,12 @@ use crate::scenario_source::sim_error;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
+use hexadob_report::folder::figure_files::write_figure;
 use hexadob_report::folder::reproduce_files::{
     write_diverged_run, write_paper_figures, write_report, FinishedRun,
 };
 use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
+use hexadob_report::reproduce::bode::bode_figures;
 use hexadob_report::reproduce::{terminal_summary, ReportInput, RunRecord};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{Scenario, SimError, Simulation};
@@ -149,6 +152,9 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         let figures =
             write_paper_figures(&halves, &done, tmp, &|f| progress.set(jobs.len(), 0.9 * f))?;
         let records: Vec<RunRecord> = done.iter().map(|d| d.record.clone()).collect();
+        for bode in bode_figures(&records) {
+            write_figure(&bode.figure, &tmp.join("figures").join(&bode.stem))?;
+        }
         let facts: Vec<RunFacts> = records.iter().map(|r| r.facts.clone()).collect();
         let claims_by_half: Vec<(Half, Vec<Claim>)> = halves
             .iter()

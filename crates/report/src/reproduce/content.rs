@@ -104,6 +104,7 @@ pub fn build(input: &ReportInput<'_>) -> Document {
     conventions(&mut doc, input);
     for &half in input.halves {
         parameters(&mut doc, input, half);
+        super::bode::bode_section(&mut doc, input.runs, half);
         cases(&mut doc, input, half);
         if half == Half::Paper {
             torque_section(&mut doc, input);
