@@ -593,7 +593,18 @@ fn reproduce_writes_a_consistent_report() {
     );
     assert_code(&run, 0);
     let stdout = text(&run.stdout);
-    assert!(stdout.contains("total wall time"), "{stdout}");
+    // One wall time, the same on the terminal and in the report.
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let wall = stdout
+        .lines()
+        .find(|l| l.starts_with("The ") && l.contains(" s of wall time on "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let sentence = wall.strip_suffix(", as report.md states.").unwrap();
+    assert!(
+        report.contains(&format!("{sentence}; every run")),
+        "{sentence}"
+    );
+    assert_eq!(stdout.matches("wall time").count(), 1, "{stdout}");
     let torque = stdout
         .lines()
         .find(|l| l.starts_with("  paper-case3-hover-torque-entry diverged at t = "))
@@ -657,7 +668,7 @@ fn results_do_not_depend_on_the_number_of_threads() {
             &[("RAYON_NUM_THREADS", threads)],
         );
         assert_code(&run, 0);
-        assert!(text(&run.stdout).contains(&format!("({threads} threads)")));
+        assert!(text(&run.stdout).contains(&format!("on {threads} worker thread(s)")));
         outs.push(out);
     }
     check_report(&outs[0], &runs(Half::Paper), true);

@@ -35,12 +35,12 @@ use hexadob_report::folder::reproduce_files::{
 };
 use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
 use hexadob_report::reproduce::bode::bode_figures;
-use hexadob_report::reproduce::{terminal_summary, ReportInput, RunRecord};
+use hexadob_report::reproduce::{runs_wall_text, terminal_summary, ReportInput, RunRecord};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{Scenario, SimError, Simulation};
 use hexadob_study::campaign;
 use hexadob_study::campaign::Half;
-use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts};
+use hexadob_study::claims::{self, Claim, Outcome, RunFacts};
 use hexadob_study::vs_w::{has_external_disturbance, w_scale, VsWAccumulator};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
@@ -120,7 +120,6 @@ impl Progress {
 
 /// Runs `hexadob reproduce`.
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
-    let started = Instant::now();
     if let Some(d) = args.duration_s {
         if !(d.is_finite() && d > 0.0) {
             return Err(bad_input(format!(
@@ -171,7 +170,11 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         };
         write_report(tmp, &input)?;
         progress.set(jobs.len(), 1.0);
-        anyhow::Ok(terminal_summary(&records, &claims_by_half, figures.len()))
+        anyhow::Ok(format!(
+            "{}{}, as report.md states.\n",
+            terminal_summary(&records, &claims_by_half, figures.len()),
+            runs_wall_text(&input)
+        ))
     })()
     .and_then(|summary| out.commit().map(|_| summary))
     .with_context(|| format!("cannot write the report to {}", args.out.display()));
@@ -181,9 +184,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-        "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n\
-         total wall time {} s ({threads} threads)\n",
-        num(started.elapsed().as_secs_f64()),
+        "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n",
         dir = args.out.display(),
     ),
     )

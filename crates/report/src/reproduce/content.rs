@@ -546,12 +546,22 @@ fn files_section(doc: &mut Document, input: &ReportInput<'_>) {
     }
     doc.list(items);
     doc.para(format!(
-        "The {} runs took {} s of wall time on {} worker thread(s) (simulation and their files); every run is independent and deterministic, so every number except the wall times is the same whatever the number of threads (`RAYON_NUM_THREADS`). To rerun (from the repository, or with the installed `hexadob`):",
+        "{}; every run is independent and deterministic, so every number except the wall times is the same whatever the number of threads (`RAYON_NUM_THREADS`). To rerun (from the repository, or with the installed `hexadob`):",
+        runs_wall_text(input)
+    ));
+    doc.code("cargo run --release -- reproduce [--out DIR] [--only paper|tuned]\nhexadob reproduce --duration-s 2 --out /tmp/quick   # a quick look, not the paper's numbers");
+}
+
+/// "The 13 runs took 3.433 s of wall time on 2 worker thread(s) (simulation and their
+/// files)": the one statement of the campaign's wall time, in the report and on the
+/// terminal alike.
+pub fn runs_wall_text(input: &ReportInput<'_>) -> String {
+    format!(
+        "The {} runs took {} s of wall time on {} worker thread(s) (simulation and their files)",
         input.runs.len(),
         num(input.runs_wall_s),
         input.threads
-    ));
-    doc.code("cargo run --release -- reproduce [--out DIR] [--only paper|tuned]\nhexadob reproduce --duration-s 2 --out /tmp/quick   # a quick look, not the paper's numbers");
+    )
 }
 
 /// `claims.json`: every claim of every half, with the criteria constants.

@@ -21,6 +21,6 @@ pub mod paper_figures;
 mod parameters;
 pub mod summary;
 
-pub use content::{build, claims_json, RenderedFigure, ReportInput, RunRecord};
+pub use content::{build, claims_json, runs_wall_text, RenderedFigure, ReportInput, RunRecord};
 pub use paper_figures::PaperFigure;
 pub use summary::terminal_summary;
