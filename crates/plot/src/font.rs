@@ -40,6 +40,16 @@ pub(crate) fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::Name(FAMILY), size, FontStyle::Normal)
 }
 
+/// `size`, or the smaller size at which `text` is at most `width_px` wide
+/// (titles and captions shrink to fit rather than be clipped).
+pub(crate) fn fitted_size(size: f64, text: &str, width_px: i32) -> Result<f64, String> {
+    let (w, _) = text_size(&font(size), text)?;
+    if w <= width_px || w <= 0 || width_px <= 0 {
+        return Ok(size);
+    }
+    Ok((size * f64::from(width_px) / f64::from(w)).floor().max(1.0))
+}
+
 /// Width and height of `text` in `font`, in pixels.
 pub(crate) fn text_size(font: &FontDesc<'_>, text: &str) -> Result<(i32, i32), String> {
     let (w, h) = font.box_size(text).map_err(|e| e.to_string())?;

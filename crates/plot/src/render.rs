@@ -6,7 +6,7 @@ use crate::dashes::{dash_pattern, finish_svg, svg_dash_marker};
 use crate::decimate::{decimate, PixelGrid, Point};
 use crate::error::FigureError;
 use crate::figure::{grid, validate, Figure, Panel};
-use crate::font::{ensure_font, font, text_size};
+use crate::font::{ensure_font, fitted_size, font, text_size};
 use crate::legend::{pick_legend_corner, place_legend, LegendSpot};
 use crate::png_canvas::{encode_png, PngCanvas};
 use crate::ticks::TickFormat;
@@ -149,9 +149,11 @@ pub(crate) fn draw_figure<DB: DrawingBackend>(
     let body = if figure.title.is_empty() {
         root.clone()
     } else {
+        let room = i32::try_from(figure.width_px).unwrap_or(i32::MAX) - 2 * m.margin;
+        let size = fitted_size(m.title, &figure.title, room)?;
         let titled = root
             .margin(m.margin, 0, 0, 0)
-            .titled(&figure.title, font(m.title))
+            .titled(&figure.title, font(size))
             .map_err(|e| e.to_string())?;
         titled.margin(m.margin / 2, 0, 0, 0)
     };
@@ -224,6 +226,9 @@ pub(crate) struct Layout {
     /// The legend goes right of the plotting area: every corner of it has
     /// data in it.
     pub(crate) legend_outside: bool,
+    /// Font size of the panel's caption: the metrics' size, smaller where
+    /// that would be wider than the cell.
+    caption_size: f64,
 }
 
 /// Sizes of a panel's legend box.
@@ -353,12 +358,14 @@ pub(crate) fn layout_panel(
     let x_area = tick_h + m.tick_len + label_h + 3 * gap;
     let mut right_margin = m.margin.max(x_tick_w / 2 + 4);
     let mut legend_outside = false;
+    let cell_w_px = i32::try_from(cell_w).unwrap_or(i32::MAX);
+    let caption_size = fitted_size(m.caption, &panel.title, cell_w_px - 2 * m.margin)?;
     if let Some(legend) = legend_box(panel, m)? {
         // The plotting area as the chart builder will lay it out.
         let caption_h = if panel.title.is_empty() {
             0
         } else {
-            let h = text_size(&font(m.caption), &panel.title)?.1;
+            let h = text_size(&font(caption_size), &panel.title)?.1;
             h + 2 * (h / 2).min(5)
         };
         let (w, h) = (
@@ -388,6 +395,7 @@ pub(crate) fn layout_panel(
         x_area,
         right_margin,
         legend_outside,
+        caption_size,
     })
 }
 
@@ -430,7 +438,7 @@ where
         .x_label_area_size(layout.x_area)
         .y_label_area_size(layout.y_area);
     if !panel.title.is_empty() {
-        builder.caption(&panel.title, font(m.caption));
+        builder.caption(&panel.title, font(layout.caption_size));
     }
     let mut chart = builder
         .build_cartesian_2d(x, y)

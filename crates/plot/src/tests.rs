@@ -517,3 +517,38 @@ fn log_x_axis_has_decade_ticks_and_skips_non_positive_x() {
     let (xe, _) = crate::axes::panel_extent(&figure.panels[0]);
     assert_eq!(xe.map(|(lo, _)| lo), Some(0.01));
 }
+
+#[test]
+fn long_titles_and_captions_shrink_to_fit_instead_of_being_clipped() {
+    use crate::font::{fitted_size, font, text_size};
+    let long = "Tuned design, as Fig. 18: Case 3, aggressive mission: disturbance estimate Δ̂ against the true Δ and the external w, per axis, with the 0.2 s moving averages";
+    let size = fitted_size(26.0, long, 780).unwrap();
+    assert!(size < 26.0);
+    assert!(text_size(&font(size), long).unwrap().0 <= 780);
+    // A short one keeps its size.
+    assert_eq!(fitted_size(26.0, "Fig. 5", 780).unwrap(), 26.0);
+    // Drawn: the long caption of a narrow two-column figure fits its cell in
+    // the PNG (no text pixel in the last column of the left cell's margin).
+    let panel = |title: &str| {
+        Panel::new(title, "t [s]", "x").with_series(Series::new(
+            "",
+            vec![0.0, 1.0],
+            vec![0.0, 1.0],
+            LineStyle::solid(Color::Blue),
+        ))
+    };
+    let fig = Figure::new(long, 2, vec![panel(long), panel("short")]);
+    let svg = render_svg(&fig).unwrap();
+    assert_well_formed(&svg);
+    let png = render_png(&fig).unwrap();
+    let (w, _, rgb) = decode_png(&png);
+    assert_eq!(w, 1600);
+    // The title row: nothing dark in the first and last 2 px columns.
+    let dark_at_edge = (0..60).any(|y| {
+        [0usize, 1, 1598, 1599].iter().any(|&x| {
+            let i = 3 * (y * 1600 + x);
+            rgb[i] < 128 && rgb[i + 1] < 128 && rgb[i + 2] < 128
+        })
+    });
+    assert!(!dark_at_edge, "title reaches the image edge");
+}
