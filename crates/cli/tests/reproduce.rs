@@ -19,7 +19,7 @@ use common::{assert_code, hexadob_env};
 // here from the metrics.
 use hexadob_study::claims::{
     ESTIMATE_TOLERANCE, IMPROVEMENT_FACTOR, INCREASE_FACTOR, PAPER_BOUNDS_DEG, PAYOFF_FACTOR,
-    ROTORS_INSIDE_MIN, TRACK_BOUND_DEG, TRACK_HOVER_FRACTION, TRACK_RMS_FRACTION,
+    ROTORS_INSIDE_MIN, SMOOTHING_S, TRACK_BOUND_DEG, TRACK_HOVER_FRACTION, TRACK_RMS_FRACTION,
 };
 use hexadob_study::{Half, RunId};
 
@@ -210,6 +210,27 @@ fn vs_w(run: &Run) -> ([f64; 3], [f64; 3], [f64; 3]) {
     (diff, w, scale)
 }
 
+/// rms(⟨Δ̂⟩ − ⟨w·scale⟩) per axis from the CSV, ⟨·⟩ the trailing moving
+/// average over SMOOTHING_S (fewer samples at the start).
+fn smoothed_diff(run: &Run, scale: [f64; 3]) -> [f64; 3] {
+    let (header, rows) = run.csv.as_ref().unwrap();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let dt = rows[1][col("t_s")] - rows[0][col("t_s")];
+    let n = ((SMOOTHING_S / dt).round() as usize).max(1);
+    std::array::from_fn(|i| {
+        let ax = ["phi", "theta", "psi"][i];
+        let (cd, cw) = (col(&format!("dhat_{ax}")), col(&format!("w_{ax}")));
+        let average = |c: usize, k: usize, f: f64| {
+            let from = (k + 1).saturating_sub(n);
+            rows[from..=k].iter().map(|r| r[c] * f).sum::<f64>() / (k + 1 - from) as f64
+        };
+        let sum: f64 = (0..rows.len())
+            .map(|k| (average(cd, k, 1.0) - average(cw, k, scale[i])).powi(2))
+            .sum();
+        (sum / rows.len() as f64).sqrt()
+    })
+}
+
 fn tracks(run: &Run) -> bool {
     let m = run.metrics.as_ref().unwrap();
     let s = &run.scenario;
@@ -253,7 +274,7 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
             let (r1, r2) = (run("case1", mission), run("case2", mission));
             match (&r1.metrics, &r2.metrics) {
                 (Some(m1), Some(m2)) => {
-                    holds((0..3).any(|i| {
+                    holds((0..3).all(|i| {
                         axis(m2, i).rms_err_deg >= INCREASE_FACTOR * axis(m1, i).rms_err_deg
                     }))
                 }
@@ -275,8 +296,9 @@ fn expected_verdict(id: &str, runs: &BTreeMap<String, Run>) -> &'static str {
             if r.metrics.is_none() {
                 return "does not hold";
             }
-            let (diff, w, _) = vs_w(r);
-            holds((0..3).all(|i| diff[i] <= ESTIMATE_TOLERANCE * w[i]))
+            let (_, w, scale) = vs_w(r);
+            let smoothed = smoothed_diff(r, scale);
+            holds((0..3).all(|i| smoothed[i] <= ESTIMATE_TOLERANCE * w[i]))
         }
         [case, mission, "dhat-delta"] => {
             match &run(case, mission).metrics {
@@ -367,6 +389,16 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
         for stem in stems {
             assert_svg(&out.join("figures").join(format!("{stem}.svg")));
             assert_png(&out.join("figures").join(format!("{stem}.png")));
+            figures += 1;
+        }
+    }
+    // Bode plots of each design's Case 3 hover run.
+    for (made, half) in [(paper, "paper"), (tuned, "tuned")] {
+        let stem = out.join("figures").join(format!("bode-{half}"));
+        assert_eq!(stem.with_extension("svg").is_file(), made, "bode-{half}");
+        if made {
+            assert_svg(&stem.with_extension("svg"));
+            assert_png(&stem.with_extension("png"));
             figures += 1;
         }
     }
@@ -489,14 +521,14 @@ fn check_report(out: &Path, names: &[String], quick: bool) {
         let Some(id) = c[0].strip_prefix('`').and_then(|s| s.strip_suffix('`')) else {
             continue;
         };
-        if !(id.starts_with("paper.") || id.starts_with("tuned.")) || c.len() != 6 {
+        if !(id.starts_with("paper.") || id.starts_with("tuned.")) || c.len() != 7 {
             continue;
         }
         let verdict = c[4].as_str();
         assert_eq!(verdict, expected_verdict(id, &runs), "claim {id}: {line}");
         assert_eq!(json_verdicts[id], verdict, "claims.json {id}");
         if verdict == "does not hold" {
-            assert!(c[5] != "—" && !c[5].is_empty(), "claim {id} has no reason");
+            assert!(c[6] != "—" && !c[6].is_empty(), "claim {id} has no reason");
         }
         checked += 1;
     }
@@ -518,8 +550,18 @@ fn check_html_reads_well(out: &Path) {
     assert!(h1 < nav, "contents after the title");
     for run in runs(Half::Tuned) {
         let img = format!("<img src=\"{run}/rotors.png\"");
-        assert!(html.contains(&img), "{img}");
-        assert!(out.join(format!("{run}/rotors.png")).is_file());
+        let rotors = read_run(&out.join(&run)).scenario.actuators.model == ActuatorModel::Rotors;
+        assert_eq!(html.contains(&img), rotors, "{img}");
+        assert_eq!(out.join(format!("{run}/rotors.png")).is_file(), rotors);
+    }
+    // The tuned gains on the paper's scenario, and every field the tuned runs change.
+    assert!(html.contains("Tuned design: the gains alone, and every other change"));
+    for field in [
+        "actuators.model",
+        "controller.q_diag",
+        "sensors.attitude_noise_std_rad",
+    ] {
+        assert!(html.contains(&format!("<code>{field}</code>")), "{field}");
     }
     assert!(html.contains("m<sup>N</sup>") && !html.contains("m^N"));
     assert!(!html.contains(">`"), "literal backticks in a link text");
@@ -551,7 +593,18 @@ fn reproduce_writes_a_consistent_report() {
     );
     assert_code(&run, 0);
     let stdout = text(&run.stdout);
-    assert!(stdout.contains("total wall time"), "{stdout}");
+    // One wall time, the same on the terminal and in the report.
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let wall = stdout
+        .lines()
+        .find(|l| l.starts_with("The ") && l.contains(" s of wall time on "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let sentence = wall.strip_suffix(", as report.md states.").unwrap();
+    assert!(
+        report.contains(&format!("{sentence}; every run")),
+        "{sentence}"
+    );
+    assert_eq!(stdout.matches("wall time").count(), 1, "{stdout}");
     let torque = stdout
         .lines()
         .find(|l| l.starts_with("  paper-case3-hover-torque-entry diverged at t = "))
@@ -615,7 +668,7 @@ fn results_do_not_depend_on_the_number_of_threads() {
             &[("RAYON_NUM_THREADS", threads)],
         );
         assert_code(&run, 0);
-        assert!(text(&run.stdout).contains(&format!("({threads} threads)")));
+        assert!(text(&run.stdout).contains(&format!("on {threads} worker thread(s)")));
         outs.push(out);
     }
     check_report(&outs[0], &runs(Half::Paper), true);

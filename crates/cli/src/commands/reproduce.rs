@@ -3,8 +3,9 @@
 //!
 //! Runs the six paper presets (Cases 1–3 × hover, aggressive), the
 //! torque-unit reading of eq. 13 (`paper-case3-hover` with
-//! `entry = "torque"`) and the four tuned presets (`tuned-case{2,3}-*`) in
-//! parallel (rayon; each run is independent and deterministic, results are
+//! `entry = "torque"`), the four tuned presets (`tuned-case{2,3}-*`) and
+//! the tuned controller on the paper's Case 3 scenario
+//! (`tuned-gains-paper-case3-*`) in parallel (rayon; each run is independent and deterministic, results are
 //! collected in list order, so nothing but wall times depends on the number
 //! of threads), and writes into DIR (default `out/reproduce`, checked before
 //! the runs and written as [`crate::out_dir`] describes: only files of
@@ -14,7 +15,8 @@
 //!   `metrics.json`, `scenario.toml`, figures); for a run that diverged,
 //!   `scenario.toml` and `outcome.json`;
 //! - `figures/figNN.{svg,png}`: Figs. 5–18 in the paper's layout
-//!   (`tuned-figNN` for the tuned design);
+//!   (`tuned-figNN` for the tuned design), and `figures/bode-{paper,tuned}`:
+//!   G(s) of eq. 29 and the loop's |S|, |T| per axis;
 //! - `report.md`, `report.html` (self-contained) and `claims.json`.
 //!
 //! A divergence is a result (reported, with its time and reason), not a
@@ -27,16 +29,18 @@ use crate::scenario_source::sim_error;
 use anyhow::{anyhow, Context as _};
 use clap::{Args, ValueEnum};
 use hexadob_design::robustness::L1Settings;
+use hexadob_report::folder::figure_files::write_figure;
 use hexadob_report::folder::reproduce_files::{
     write_diverged_run, write_paper_figures, write_report, FinishedRun,
 };
 use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
-use hexadob_report::reproduce::{terminal_summary, ReportInput, RunRecord};
+use hexadob_report::reproduce::bode::bode_figures;
+use hexadob_report::reproduce::{runs_wall_text, terminal_summary, ReportInput, RunRecord};
 use hexadob_sim::scenario::ControllerKind;
 use hexadob_sim::{Scenario, SimError, Simulation};
 use hexadob_study::campaign;
 use hexadob_study::campaign::Half;
-use hexadob_study::claims::{self, num, Claim, Outcome, RunFacts};
+use hexadob_study::claims::{self, Claim, Outcome, RunFacts};
 use hexadob_study::vs_w::{has_external_disturbance, w_scale, VsWAccumulator};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
@@ -49,7 +53,8 @@ use std::time::Instant;
 pub enum Only {
     /// The paper's literal design: Cases 1–3 and the torque-unit reading.
     Paper,
-    /// The tuned design: `tuned-case{2,3}-{hover,aggressive}`.
+    /// The tuned design: `tuned-case{2,3}-{hover,aggressive}` and
+    /// `tuned-gains-paper-case3-{hover,aggressive}`.
     Tuned,
 }
 
@@ -115,7 +120,6 @@ impl Progress {
 
 /// Runs `hexadob reproduce`.
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
-    let started = Instant::now();
     if let Some(d) = args.duration_s {
         if !(d.is_finite() && d > 0.0) {
             return Err(bad_input(format!(
@@ -147,6 +151,9 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         let figures =
             write_paper_figures(&halves, &done, tmp, &|f| progress.set(jobs.len(), 0.9 * f))?;
         let records: Vec<RunRecord> = done.iter().map(|d| d.record.clone()).collect();
+        for bode in bode_figures(&records) {
+            write_figure(&bode.figure, &tmp.join("figures").join(&bode.stem))?;
+        }
         let facts: Vec<RunFacts> = records.iter().map(|r| r.facts.clone()).collect();
         let claims_by_half: Vec<(Half, Vec<Claim>)> = halves
             .iter()
@@ -163,7 +170,11 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         };
         write_report(tmp, &input)?;
         progress.set(jobs.len(), 1.0);
-        anyhow::Ok(terminal_summary(&records, &claims_by_half, figures.len()))
+        anyhow::Ok(format!(
+            "{}{}, as report.md states.\n",
+            terminal_summary(&records, &claims_by_half, figures.len()),
+            runs_wall_text(&input)
+        ))
     })()
     .and_then(|summary| out.commit().map(|_| summary))
     .with_context(|| format!("cannot write the report to {}", args.out.display()));
@@ -173,9 +184,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     print_summary(
         &args.out,
         &format!(
-        "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n\
-         total wall time {} s ({threads} threads)\n",
-        num(started.elapsed().as_secs_f64()),
+        "{summary}wrote {dir}: report.md, report.html, claims.json, figures/, one folder per run\n",
         dir = args.out.display(),
     ),
     )

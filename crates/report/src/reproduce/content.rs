@@ -61,7 +61,7 @@ pub struct ReportInput<'a> {
     pub runs_wall_s: f64,
 }
 
-fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
+pub(super) fn find<'a>(runs: &'a [RunRecord], name: &str) -> Option<&'a RunRecord> {
     runs.iter().find(|r| r.facts.name == name)
 }
 
@@ -104,10 +104,13 @@ pub fn build(input: &ReportInput<'_>) -> Document {
     conventions(&mut doc, input);
     for &half in input.halves {
         parameters(&mut doc, input, half);
+        super::bode::bode_section(&mut doc, input.runs, half);
         cases(&mut doc, input, half);
         if half == Half::Paper {
             torque_section(&mut doc, input);
             super::authority::authority_section(&mut doc, input);
+        } else {
+            super::gains_alone::gains_alone_section(&mut doc, input);
         }
         claims_section(&mut doc, input, half);
     }
@@ -315,7 +318,7 @@ fn capitalised(word: &str) -> String {
 
 /// The metrics of a run: two tables whose second column names the key in
 /// the run's `metrics.json` (or the derived quantity), or the divergence.
-fn metrics_block(doc: &mut Document, run: &RunRecord) {
+pub(super) fn metrics_block(doc: &mut Document, run: &RunRecord) {
     let name = &run.facts.name;
     doc.heading(
         4,
@@ -467,8 +470,8 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
         &format!("{}-claims", half.id()),
     );
     doc.para(match half {
-        Half::Paper => "Each claim of section 5, what this implementation measured with the paper's literal design, and whether the claim holds by the criterion in its row (see [the criteria](#criteria)).",
-        Half::Tuned => "The same claims for the tuned design (it has no Case 1), plus the rotor limits a design that would fly must respect.",
+        Half::Paper => "Each claim of section 5, what this implementation measured with the paper's literal design, and whether the claim holds by the criterion in its row (see [the criteria](#criteria)). A claim the paper makes of the attitude holds only if it holds on every axis (\"unable to sufficiently track\" needs one axis that fails); the column \"per axis\" gives the verdict on roll, pitch and yaw (✓ holds, ✗ does not).",
+        Half::Tuned => "The same claims for the tuned design (it has no Case 1), plus the rotor limits a design that would fly must respect. \"Per axis\" as above.",
     });
     doc.table(
         vec![
@@ -477,6 +480,7 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
             s("criterion"),
             s("measured"),
             s("verdict"),
+            s("per axis"),
             s("reason"),
         ],
         list.iter()
@@ -487,6 +491,7 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
                     c.criterion.clone(),
                     c.measured.clone(),
                     s(c.verdict.words()),
+                    per_axis_marks(c.axes),
                     if c.reason.is_empty() {
                         s("—")
                     } else {
@@ -496,6 +501,24 @@ fn claims_section(doc: &mut Document, input: &ReportInput<'_>, half: Half) {
             })
             .collect(),
     );
+}
+
+/// "roll ✓, pitch ✗, yaw ✓" (✓ holds, ✗ does not), or "—" for a claim without axes.
+pub(super) fn per_axis_marks(axes: Option<[Verdict; 3]>) -> String {
+    match axes {
+        None => s("—"),
+        Some(v) => (0..3)
+            .map(|i| {
+                let mark = match v[i] {
+                    Verdict::Holds => "✓",
+                    Verdict::DoesNotHold => "✗",
+                    Verdict::NotEvaluated => "?",
+                };
+                format!("{} {mark}", AXIS_WORDS[i])
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
 }
 
 fn files_section(doc: &mut Document, input: &ReportInput<'_>) {
@@ -523,12 +546,22 @@ fn files_section(doc: &mut Document, input: &ReportInput<'_>) {
     }
     doc.list(items);
     doc.para(format!(
-        "The {} runs took {} s of wall time on {} worker thread(s) (simulation and their files); every run is independent and deterministic, so every number except the wall times is the same whatever the number of threads (`RAYON_NUM_THREADS`). To rerun (from the repository, or with the installed `hexadob`):",
+        "{}; every run is independent and deterministic, so every number except the wall times is the same whatever the number of threads (`RAYON_NUM_THREADS`). To rerun (from the repository, or with the installed `hexadob`):",
+        runs_wall_text(input)
+    ));
+    doc.code("cargo run --release -- reproduce [--out DIR] [--only paper|tuned]\nhexadob reproduce --duration-s 2 --out /tmp/quick   # a quick look, not the paper's numbers");
+}
+
+/// "The 13 runs took 3.433 s of wall time on 2 worker thread(s) (simulation and their
+/// files)": the one statement of the campaign's wall time, in the report and on the
+/// terminal alike.
+pub fn runs_wall_text(input: &ReportInput<'_>) -> String {
+    format!(
+        "The {} runs took {} s of wall time on {} worker thread(s) (simulation and their files)",
         input.runs.len(),
         num(input.runs_wall_s),
         input.threads
-    ));
-    doc.code("cargo run --release -- reproduce [--out DIR] [--only paper|tuned]\nhexadob reproduce --duration-s 2 --out /tmp/quick   # a quick look, not the paper's numbers");
+    )
 }
 
 /// `claims.json`: every claim of every half, with the criteria constants.
@@ -544,6 +577,11 @@ pub fn claims_json(claims_by_half: &[(Half, Vec<Claim>)]) -> serde_json::Value {
                     "criterion": c.criterion,
                     "measured": c.measured,
                     "verdict": c.verdict.words(),
+                    "axes": c.axes.map(|v| serde_json::json!({
+                        "roll": v[0].words(),
+                        "pitch": v[1].words(),
+                        "yaw": v[2].words(),
+                    })),
                     "reason": c.reason,
                 })
             })
