@@ -256,4 +256,13 @@ mod tests {
         assert_eq!(clip(1.5_f64, 2.0), 1.5);
         assert_eq!(clip(f64::NAN, 2.0), 0.0);
     }
+
+    #[test]
+    fn clamp_abs_bounds_and_passes_nan() {
+        assert_eq!(clamp_abs(5.0_f64, 2.0), 2.0);
+        assert_eq!(clamp_abs(-5.0_f64, 2.0), -2.0);
+        assert_eq!(clamp_abs(1.5_f64, 2.0), 1.5);
+        assert_eq!(clamp_abs(-1.5_f64, 2.0), -1.5);
+        assert!(clamp_abs(f64::NAN, 2.0).is_nan());
+    }
 }

@@ -271,6 +271,53 @@ mod tests {
         assert!((oa.r_dot_rad_s - ob.r_dot_rad_s).norm() < 1e-15);
     }
 
+    /// A step that is not positive and finite returns the current output and
+    /// leaves the state (and the cached coefficients) as they were.
+    #[test]
+    fn a_step_not_positive_and_finite_changes_nothing() {
+        let mut f = Prefilter::new(Vector3::new(1.0, 0.5, 2.0)).unwrap();
+        let p = Vector3::new(0.3, -0.2, 0.5);
+        f.step(&p, 0.01);
+        let before = f;
+        for h in [
+            0.0,
+            -0.01,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            let out = f.step(&p, h);
+            assert_eq!(out, before.output(&p), "h = {h}");
+            assert_eq!(
+                (f.r_rad, f.r_dot_rad_s),
+                (before.r_rad, before.r_dot_rad_s),
+                "h = {h}"
+            );
+        }
+    }
+
+    /// `reset` sets (r, ṙ), which the next output reports with r̈ of eq. 47,
+    /// and the filter keeps its time constants.
+    #[test]
+    fn reset_sets_the_state_the_output_reports() {
+        let tau = Vector3::new(1.0, 0.5, 2.0);
+        let mut f = Prefilter::<f64>::new(tau).unwrap();
+        f.step(&Vector3::repeat(1.0), 0.1);
+        let (r, r_dot) = (Vector3::new(0.1, -0.2, 0.3), Vector3::new(-1.0, 2.0, 0.5));
+        f.reset(r, r_dot);
+        let p = Vector3::new(0.5, 0.0, -0.5);
+        let out = f.output(&p);
+        assert_eq!((out.r_rad, out.r_dot_rad_s), (r, r_dot));
+        for i in 0..3 {
+            // r̈ = a²·(p − r) + 2a·ṙ with a = −1/τ.
+            let a = -1.0 / tau[i];
+            let want = a * a * (p[i] - r[i]) + 2.0 * a * r_dot[i];
+            assert!((out.r_ddot_rad_s2[i] - want).abs() < 1e-12, "axis {i}");
+        }
+        assert_eq!(f.time_constant_s(), &tau);
+    }
+
     #[test]
     fn rejects_non_positive_time_constant() {
         let e = Prefilter::new(Vector3::new(1.0, 0.0, 1.0)).unwrap_err();
