@@ -8,12 +8,20 @@
 //!   which the observer estimates with the error |1 − G(jω)|·|Δ| of eq. 29;
 //! - the PID law with pole placement gives each nominal axis the triple pole
 //!   of its design: from x1(0) = e₀ the error is e₀·(1 + ω_c·t − ω_c²·t²)·e^(−ω_c·t),
-//!   and it commands exactly what u = −K·x does with its equivalent gain.
+//!   and it commands exactly what u = −K·x does with its equivalent gain;
+//! - `ObserverStart::Zero` from x1(0) = e₀, x2(0) = 0 under a constant
+//!   disturbance w: whatever the law does, the observer's error obeys
+//!   ż = y − g·z, ẏ = V^N·w − g·y (z = x1 − q2, y = x2 − g·x1 − q1), so
+//!   Δ̂ = (g²/V^N)·z = (g²/V^N)·e₀·(1 − g·t)·e^(−g·t) + w·(1 − (1 + g·t)·e^(−g·t)):
+//!   the kick g²·e₀/V^N, then convergence to w at the double pole −g; the
+//!   bumpless start (z = y = 0) leaves only the second term.
 
 mod common;
 
 use common::{settings, v_nominal, LinearPlant};
-use hexadob_control::{AttitudeController, ControllerSettings, FeedbackLaw, PidGains, Reference};
+use hexadob_control::{
+    AttitudeController, ControllerSettings, FeedbackLaw, ObserverStart, PidGains, Reference,
+};
 use nalgebra::Vector3;
 
 const H_S: f64 = 1e-3;
@@ -136,4 +144,79 @@ fn pid_law_gives_the_triple_pole_of_its_design() {
         worst < bound,
         "largest deviation {worst:e} of e0, above ω_c·h = {bound:e}"
     );
+}
+
+/// Δ̂(t) of the observer started from (z, y) = (e₀, −g·e₀) (the zero start)
+/// or (0, 0) (bumpless) under a constant w, for V = V^N (module doc).
+fn estimate_from_start(zero_start: bool, e0: f64, w: f64, g: f64, v: f64, t: f64) -> f64 {
+    let decay = (-g * t).exp();
+    let kick = if zero_start {
+        g * g / v * e0 * (1.0 - g * t) * decay
+    } else {
+        0.0
+    };
+    kick + w * (1.0 - (1.0 + g * t) * decay)
+}
+
+#[test]
+fn zero_observer_start_kicks_then_converges_to_the_disturbance_at_its_bandwidth() {
+    let g = Vector3::new(10.0, 20.0, 40.0);
+    let e0 = Vector3::new(0.02, -0.01, 0.03);
+    // A constant input disturbance of a tenth of the hover collective's order.
+    let w = Vector3::new(3.0e5, -2.0e5, 4.0e6);
+    for zero_start in [true, false] {
+        let mut s = settings(true);
+        s.observer.g_obs_rad_s = g;
+        s.prefilter_time_constant_s = None;
+        s.observer_start = if zero_start {
+            ObserverStart::Zero
+        } else {
+            ObserverStart::Bumpless
+        };
+        let mut c = AttitudeController::new(s).unwrap();
+        let mut plant = LinearPlant::new(v_nominal());
+        plant.eta_rad = e0;
+        let reference = Reference::hold(Vector3::zeros(), 5.2e7);
+        let mut worst = Vector3::<f64>::zeros();
+        for k in 0..1000 {
+            let t = k as f64 * H_S;
+            let cmd = *c.step(&plant.measure(), &reference, H_S);
+            for i in 0..3 {
+                let want = estimate_from_start(zero_start, e0[i], w[i], g[i], v_nominal()[i], t);
+                // Relative to the largest term: the kick or w.
+                let scale = (g[i] * g[i] / v_nominal()[i] * e0[i]).abs().max(w[i].abs());
+                worst[i] = worst[i].max((cmd.delta_hat[i] - want).abs() / scale);
+            }
+            if k == 0 {
+                for i in 0..3 {
+                    let kick = if zero_start {
+                        g[i] * g[i] * e0[i] / v_nominal()[i]
+                    } else {
+                        0.0
+                    };
+                    assert!(
+                        (cmd.delta_hat[i] - kick).abs() <= 1e-9 * kick.abs(),
+                        "zero start {zero_start}, axis {i}: Δ̂(0) = {} vs {kick}",
+                        cmd.delta_hat[i]
+                    );
+                }
+            }
+            plant.step(&cmd.u_applied, &w, H_S);
+        }
+        println!(
+            "zero start {zero_start}: largest |Δ̂ − Δ̂(t)| = {:.3e} of the scale",
+            worst.max()
+        );
+        for i in 0..3 {
+            // The observer holds x1 over each step while the plant moves it:
+            // a lag of about h/2, an error of O(g·h/2) of the scale (measured:
+            // 0.14 to 0.18 of g·h with the zero start, 0.02 to 0.15 bumpless).
+            let bound = 0.5 * g[i] * H_S;
+            assert!(
+                worst[i] < bound,
+                "zero start {zero_start}, axis {i}: {:e} of the scale, above g·h/2 = {bound:e}",
+                worst[i]
+            );
+        }
+    }
 }
