@@ -518,6 +518,80 @@ mod tests {
         }
     }
 
+    /// dΔ̂/dt = (g²/V^N)·(ẋ1 − q̇2) with ẋ1 = x2: zero when q̇2 = x2.
+    fn estimate_rate(
+        obs: &DisturbanceObserver<f64>,
+        x1: &Vector3<f64>,
+        x2: &Vector3<f64>,
+        u: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let q2_dot = obs.derivative(obs.state(), x1, u).q2;
+        obs.g_sq_over_v.component_mul(&(x2 - q2_dot))
+    }
+
+    #[test]
+    fn bumpless_start_and_held_estimate_are_at_rest_at_any_error() {
+        let mut obs = DisturbanceObserver::new(ObserverSettings {
+            g_obs_rad_s: Vector3::new(1.0, 2.0, 5.0),
+            v_nominal: Vector3::new(2.2e-6, 2.2e-6, 6.1e-9),
+            discretization: Discretization::RungeKutta4,
+            enabled: true,
+        })
+        .unwrap();
+        let x1 = Vector3::new(0.02, -0.01, 0.03);
+        let x2 = Vector3::new(-0.5, 0.25, 0.75);
+        let u = Vector3::new(1e4, -2e4, 3e5);
+        obs.reset_bumpless(&x1, &x2);
+        // q2 = x1 and q1 = x2 − g·x1: Δ̂ = 0 and q̇2 = x2, whatever u (q̇2 has no u).
+        assert_eq!(obs.state().q2, x1);
+        assert_eq!(obs.estimate(&x1), Vector3::zeros());
+        assert!(estimate_rate(&obs, &x1, &x2, &u).amax() < 1e-9);
+        // Held at Δ̂ = (±)D beyond the bound D on every axis.
+        let bound = Vector3::new(1e3, 2e3, 3e5);
+        obs.set_limits(bound, Vector3::repeat(1e9));
+        assert_eq!(
+            (*obs.delta_max(), *obs.q1_max()),
+            (bound, Vector3::repeat(1e9))
+        );
+        let x1_far = x1 * 2.0;
+        let (held, limited) = obs.bounded_estimate(&x1_far);
+        assert!(limited);
+        assert_eq!(held.abs(), bound);
+        obs.hold_estimate(&x1_far, &x2, &held);
+        let est = obs.estimate(&x1_far);
+        assert!(
+            (est - held).amax() <= 1e-9 * bound.amax(),
+            "{est} vs {held}"
+        );
+        let rate = estimate_rate(&obs, &x1_far, &x2, &u);
+        assert!(rate.amax() <= 1e-6 * bound.amax(), "dΔ̂/dt = {rate}");
+    }
+
+    #[test]
+    fn reset_zeroes_the_state_and_restarts_adams_bashforth_with_euler() {
+        let mut ab = observer(Discretization::AdamsBashforth2, 2.0, 0.5);
+        let mut eu = observer(Discretization::Euler, 2.0, 0.5);
+        let (x1, u) = (Vector3::new(0.1, -0.2, 0.3), Vector3::new(1.0, 2.0, -3.0));
+        for _ in 0..3 {
+            ab.update(&x1, &u, 0.01);
+        }
+        ab.reset();
+        let zero = Vector3::zeros();
+        assert_eq!((ab.state().q1, ab.state().q2), (zero, zero));
+        ab.update(&x1, &u, 0.01);
+        eu.update(&x1, &u, 0.01);
+        // The same Euler step, staged or through the one-step map: equal to rounding.
+        let (a, e) = (ab.state(), eu.state());
+        assert!(
+            (a.q1 - e.q1).amax() + (a.q2 - e.q2).amax() < 1e-15,
+            "{a:?} vs {e:?}"
+        );
+        // A new observer has no limits: the largest finite values.
+        let fresh = observer(Discretization::Euler, 2.0, 0.5);
+        assert_eq!(*fresh.delta_max(), Vector3::repeat(f64::MAX));
+        assert_eq!(*fresh.q1_max(), Vector3::repeat(f64::MAX));
+    }
+
     #[test]
     fn invalid_settings_name_their_field() {
         let e = DisturbanceObserver::new(ObserverSettings {
