@@ -1,6 +1,6 @@
 //! Sensor noise, bias and whole-sample delay.
 
-use hexadob_sim::sensors::{SensorSettings, Sensors};
+use hexadob_sim::sensors::{SensorSettings, Sensors, MAX_DELAY_SAMPLES};
 use nalgebra::Vector3;
 
 /// The true signal at sample k (distinct for every k).
@@ -184,4 +184,20 @@ fn validation_names_the_field() {
         ..SensorSettings::default()
     })
     .is_err());
+    // The limit itself is accepted, one more is not.
+    let at_limit = SensorSettings {
+        delay_samples: MAX_DELAY_SAMPLES,
+        seed: 7,
+        ..SensorSettings::default()
+    };
+    assert_eq!(msg(at_limit), None);
+    assert_eq!(Sensors::new(&at_limit).unwrap().settings(), &at_limit);
+    assert_eq!(
+        msg(SensorSettings {
+            delay_samples: MAX_DELAY_SAMPLES + 1,
+            ..SensorSettings::default()
+        })
+        .as_deref(),
+        Some("sensors.delay_samples must be at most 100000, got 100001")
+    );
 }
