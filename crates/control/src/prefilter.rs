@@ -318,6 +318,39 @@ mod tests {
         assert_eq!(f.time_constant_s(), &tau);
     }
 
+    /// Φ₁₁ − 1 = e^x·(1 − x) − 1 = Σ_{n≥2} (1 − n)·xⁿ/n! (x = a·h), summed to
+    /// rounding: its terms fall fast for |x| ≤ 1/2.
+    fn d11_reference(x: f64) -> f64 {
+        let (mut term, mut sum) = (1.0, 0.0);
+        for n in 1..=30 {
+            term *= x / f64::from(n);
+            if n >= 2 {
+                sum += (1.0 - f64::from(n)) * term;
+            }
+        }
+        sum
+    }
+
+    /// Φ₁₁ − 1 on each side of the switch at |a·h| = 10⁻²: below it the
+    /// series (the closed form loses about 10⁻¹³ of it to cancellation at
+    /// |a·h| = 2·10⁻³), from it on the closed form (the series, cut after x⁶,
+    /// is off by x⁵/420 relative, 2·10⁻¹³ at the switch). Measured: 2·10⁻¹⁶
+    /// at |a·h| ≤ 2·10⁻³, 8·10⁻¹⁵ at 5·10⁻³ (the series' x⁵/420), 3·10⁻¹⁵
+    /// at 10⁻² and 2·10⁻².
+    #[test]
+    fn phi11_minus_one_is_accurate_on_both_sides_of_the_series_switch() {
+        for x in [-1e-3, -2e-3, -5e-3, -1e-2, -2e-2, -0.5] {
+            let c = Prefilter::<f64>::coefficients(&Vector3::new(1.0, 2.0, 0.5), -x);
+            let want = d11_reference(x);
+            let rel = (c.d11[0] / want - 1.0).abs();
+            assert!(
+                rel < 2e-14,
+                "a·h = {x}: Φ₁₁ − 1 = {} vs {want}: {rel:e}",
+                c.d11[0]
+            );
+        }
+    }
+
     #[test]
     fn rejects_non_positive_time_constant() {
         let e = Prefilter::new(Vector3::new(1.0, 0.0, 1.0)).unwrap_err();
