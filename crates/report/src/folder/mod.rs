@@ -9,6 +9,7 @@
 //! | [`staging`] | the staging folders' names and the removal of those interrupted runs left |
 //! | [`signals`] | what a signal removes of the unfinished output (the command installs the handling) |
 //! | [`reproduce_files`] | the files of `reproduce`: the paper's figures, the report, `claims.json`, a diverged run's folder |
+//! | [`reproduce_runs`] | the runs of `reproduce`, each written to its folder as it goes, and the report assembled from them |
 //! | [`atomic`] | one file written atomically (temporary sibling, then rename) |
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
@@ -25,6 +26,7 @@ pub mod input;
 pub mod manifest;
 mod out_dir;
 pub mod reproduce_files;
+pub mod reproduce_runs;
 pub mod run_files;
 pub mod scenario_files;
 pub mod signals;
