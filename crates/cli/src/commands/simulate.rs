@@ -5,12 +5,11 @@
 
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
-use crate::scenario_source::{self, plain_file_name, write_copies, ScenarioArgs};
+use crate::scenario_source::{self, plain_file_name, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
-use hexadob_report::folder::run_files::{write_run_files, RunRecorder};
+use hexadob_report::folder::simulate_run::{simulate_into, SimulateError, SimulatedRun};
 use hexadob_report::terminal::{sig4, summary_table};
-use hexadob_sim::SimError;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `hexadob simulate`.
@@ -37,10 +36,10 @@ pub struct SimulateArgs {
 
 /// Runs `hexadob simulate`.
 ///
-/// The run happens inside the output folder being built: `timeseries.csv` is
-/// written row by row as the simulation goes (memory flat in the run's
-/// length), then `metrics.json`, `scenario.toml`, the series copies and the
-/// figures. A failed run leaves nothing behind.
+/// The run happens inside the output folder being built
+/// ([`hexadob_report::folder::simulate_run`]): `timeseries.csv` is written
+/// row by row as the simulation goes (memory flat in the run's length), then
+/// `metrics.json`, `scenario.toml`, the series copies and the figures. A failed run leaves nothing behind.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let loaded = args.source.load()?;
     let out_path = args
@@ -49,51 +48,38 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| default_out(&loaded.display_name));
     let out_path = out_path.as_path();
     let out = OutputDir::prepare(out_path, "simulate", args.force)?;
-    let mut sim = scenario_source::simulation(&loaded)?;
-    let rotors_modelled = sim.rotors_modelled();
+    let sim = scenario_source::simulation(&loaded)?;
     let bar = progress::fraction_bar(format!("simulating {}", loaded.display_name));
-    let dir = out.staging();
-    let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), rotors_modelled)
-        .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
-    let result = sim.run_with(&mut recorder, |f| progress::set_fraction(&bar, f));
+    let result = simulate_into(&loaded, sim, out.staging(), &|f| {
+        progress::set_fraction(&bar, f)
+    });
     bar.finish_and_clear();
-    let summary = match result {
-        Ok(summary) => summary,
-        Err(SimError::Recording { source, .. }) => {
+    let results_to = || format!("cannot write the results to {}", out_path.display());
+    let SimulatedRun {
+        summary,
+        written,
+        reduced,
+        has_series,
+    } = match result {
+        Ok(run) => run,
+        Err(SimulateError::Sim(e)) => return Err(scenario_source::run_error(&loaded, e)),
+        Err(SimulateError::Recording(source)) => {
             return Err(anyhow::anyhow!(
-                "cannot write the results to {}: cannot write timeseries.csv: {}",
-                out_path.display(),
+                "{}: cannot write timeseries.csv: {}",
+                results_to(),
                 source.inner()
             ))
         }
-        Err(e) => return Err(scenario_source::run_error(&loaded, e)),
+        Err(other) => return Err(anyhow::Error::new(other).context(results_to())),
     };
-
-    let (scenario, copies) = loaded.for_run_folder();
-    let (written, reduced) = (|| {
-        let (csv, figures) = recorder.finish()?;
-        let mut written = vec![csv];
-        written.extend(write_run_files(
-            dir,
-            &scenario,
-            &summary.metrics,
-            &figures,
-            rotors_modelled,
-            &loaded.display_name,
-        )?);
-        write_copies(dir, &copies)?;
-        anyhow::Ok((written, figures.is_reduced()))
-    })()
-    .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
-    out.commit()
-        .with_context(|| format!("cannot write the results to {}", out_path.display()))?;
+    out.commit().with_context(results_to)?;
 
     let mut names: Vec<String> = written
         .iter()
         .filter_map(|p| p.file_name())
         .map(|n| n.to_string_lossy().into_owned())
         .collect();
-    if !copies.is_empty() {
+    if has_series {
         names.push("series/".to_owned());
     }
     let metrics = &summary.metrics;

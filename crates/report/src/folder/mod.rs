@@ -10,6 +10,7 @@
 //! | [`signals`] | what a signal removes of the unfinished output (the command installs the handling) |
 //! | [`reproduce_files`] | the files of `reproduce`: the paper's figures, the report, `claims.json`, a diverged run's folder |
 //! | [`reproduce_runs`] | the runs of `reproduce`, each written to its folder as it goes, and the report assembled from them |
+//! | [`simulate_run`] | one scenario run into a folder: what `simulate` writes |
 //! | [`atomic`] | one file written atomically (temporary sibling, then rename) |
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
@@ -30,6 +31,7 @@ pub mod reproduce_runs;
 pub mod run_files;
 pub mod scenario_files;
 pub mod signals;
+pub mod simulate_run;
 pub mod staging;
 
 pub use out_dir::{FolderError, OutputDir, NAME_MAX_BYTES};
