@@ -17,11 +17,11 @@ use crate::progress;
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
-use hexadob_report::folder::campaign_files::{read_metrics, write_report, RunsWriter};
+use hexadob_report::folder::campaign_files::write_report;
+use hexadob_report::folder::montecarlo_run::{run_montecarlo_into, MonteCarloRunError};
 use hexadob_report::terminal::campaign_line;
 use hexadob_sim::monte_carlo::MonteCarlo;
-use hexadob_study::campaign_table::TableRow;
-use hexadob_study::montecarlo::{run_campaign, CampaignError, CampaignSettings, Shard};
+use hexadob_study::montecarlo::{CampaignError, CampaignSettings, Shard};
 use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_env;
 use std::path::PathBuf;
@@ -156,23 +156,17 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     let dir = out.staging();
     let cannot_write = || format!("cannot write the results to {}", args.out.display());
 
-    let mut table = RunsWriter::create(dir, &columns).with_context(cannot_write)?;
     let total = settings.shard.run_indices(settings.runs).count();
     let bar = progress::fraction_bar(format!("{} runs of {}", total, loaded.display_name));
-    let mut done = 0usize;
-    let result = run_campaign(&loaded.scenario, &loaded.series(), &settings, |row| {
-        table.push(TableRow::from(row))?;
-        done += 1;
-        progress::set_fraction(&bar, done as f64 / total.max(1) as f64);
-        Ok(())
+    let result = run_montecarlo_into(dir, &loaded, &settings, &columns, &|f| {
+        progress::set_fraction(&bar, f)
     });
     bar.finish_and_clear();
-    let run = result.map_err(|e| campaign_error(e, &loaded.origin))?;
-    table.finish().with_context(cannot_write)?;
-    let table = dir.join("runs.parquet");
-    let summary = run
-        .summarize(|visit| read_metrics(&table, &columns, visit))
-        .with_context(|| format!("cannot read {}", table.display()))?;
+    let summary = result.map_err(|e| match e {
+        MonteCarloRunError::Campaign(e) => campaign_error(e, &loaded.origin),
+        e @ MonteCarloRunError::Table(_) => anyhow::Error::new(e).context(cannot_write()),
+        e @ MonteCarloRunError::Read { .. } => anyhow::Error::new(e),
+    })?;
 
     let (scenario, copies) = loaded.for_run_folder();
     let json = summary_json(&summary, &loaded.display_name, &columns)
