@@ -9,7 +9,8 @@
 //! Rows are read from the shards' `runs.parquet` and written in run-index
 //! order ([`MergedRows`]), so a missing, duplicated or foreign row is
 //! refused naming the folder and the row. The summary is computed from the
-//! merged rows by the same accumulators ([`CampaignTally`], its quantiles from
+//! merged rows by the same accumulators
+//! ([`hexadob_report::folder::merge_run`], its quantiles from
 //! reads of the merged `runs.parquet`) as in the unsharded run, so
 //! `runs.parquet`, `runs.csv`, `summary.json`, `report.html` (with `replay/`)
 //! and `scenario.toml` are the
@@ -24,9 +25,9 @@ use crate::out_dir::{print_summary, OutputDir};
 use anyhow::Context as _;
 use clap::Args;
 use hexadob_report::folder::campaign_files::{
-    open_parquet, read_metrics, read_shard_scenario, read_shard_summary, write_report, RunsWriter,
+    open_parquet, read_shard_scenario, read_shard_summary, write_report,
 };
-use hexadob_study::montecarlo::{CampaignSettings, CampaignTally, Shard};
+use hexadob_report::folder::merge_run::{write_merged_runs, MergeRunError};
 use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_merge::{
     check_shards, MergeError, MergedRows, ShardInfo, ShardTable, MAX_SHARDS,
@@ -96,31 +97,13 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     let out = OutputDir::prepare(&args.out, "merge", args.force)?;
     let dir = out.staging();
     let cannot_write = || format!("cannot write the merged results to {}", args.out.display());
-    let mut table = RunsWriter::create(dir, &columns).with_context(cannot_write)?;
-    let mut tally = CampaignTally::new(&scenario);
     let count = first.shard.count;
-    for row in rows {
-        let row = row.map_err(bad_input_error)?;
-        tally.add(row.failed, row.diverged_at_s);
-        table.push(row).with_context(cannot_write)?;
-    }
-    table.finish().with_context(cannot_write)?;
-
-    let settings = CampaignSettings {
-        runs: first.campaign_runs,
-        seed: first.seed,
-        shard: Shard::WHOLE,
-    };
-    let wall_time_s: f64 = infos.iter().map(|s| s.wall_time_s).sum();
-    let table = dir.join("runs.parquet");
-    let summary = tally
-        .finish(
-            &settings,
-            first.scenario_sha256.clone(),
-            wall_time_s,
-            |visit| read_metrics(&table, &columns, visit),
-        )
-        .with_context(|| format!("cannot read {}", table.display()))?;
+    let summary =
+        write_merged_runs(dir, rows, &infos, &scenario, &columns).map_err(|e| match e {
+            e @ MergeRunError::Row(_) => bad_input_error(e),
+            e @ MergeRunError::Table(_) => anyhow::Error::new(e).context(cannot_write()),
+            e @ MergeRunError::Read { .. } => anyhow::Error::new(e),
+        })?;
     let json = summary_json(&summary, &first.scenario, &columns)
         .context("cannot encode the summary")
         .with_context(cannot_write)?;

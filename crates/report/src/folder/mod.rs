@@ -16,6 +16,7 @@
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
 //! | [`campaign_files`] | a Monte Carlo campaign's `runs.csv` and `runs.parquet` written together and read back, and its report's files |
 //! | [`montecarlo_run`] | a Monte Carlo campaign run into a folder: its table streamed, then summarized from it |
+//! | [`merge_run`] | the merged rows of a sharded campaign written into a folder and summarized |
 //! | [`input`] | input files read with a size cap |
 //! | [`scenario_files`] | a command's scenario with its series files read, and the copies a run folder keeps |
 //!
@@ -26,6 +27,7 @@ pub mod campaign_files;
 pub mod figure_files;
 pub mod input;
 pub mod manifest;
+pub mod merge_run;
 pub mod montecarlo_run;
 mod out_dir;
 pub mod reproduce_files;
