@@ -58,6 +58,7 @@ use crate::mixer::{Mixer, MixerLimits, RotorGeometry, ROTORS};
 use crate::observer::{DisturbanceObserver, ObserverSettings};
 use crate::pid::{PidGains, PidLaw};
 use crate::prefilter::{FilteredReference, Prefilter};
+use crate::reallocation::ReachableAxes;
 use crate::state::{ErrorState, ErrorStateAssembler};
 use crate::{Discretization, Real};
 use nalgebra::{SMatrix, Vector3};
@@ -363,6 +364,10 @@ pub struct Flags {
     /// No sample has been accepted since the start or the last reset: the
     /// command is the safe idle (see the module documentation).
     pub safe_idle: bool,
+    /// Bit i: the controller was told that rotor i+1 has failed
+    /// ([`AttitudeController::set_failed_rotors`]); the mixer allocates
+    /// without it.
+    pub failed_rotors: u16,
 }
 
 impl Flags {
@@ -439,6 +444,7 @@ impl<T: Real, const N: usize> Command<T, N> {
             },
             flags: Flags {
                 safe_idle: true,
+                failed_rotors: mixer.map_or(0, Mixer::failed_rotors),
                 ..Flags::default()
             },
         }
@@ -497,6 +503,25 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
         self.mixer.as_ref()
     }
 
+    /// Tells the controller which rotors have failed (bit i: rotor i+1; 0:
+    /// none), e.g. from a fault detector or, in simulation, an oracle. From
+    /// the next step on the mixer allocates on the reduced matrix
+    /// ([`Mixer::set_failed_rotors`]: the axes it no longer reaches dropped,
+    /// yaw first) and the flags report the mask; the observer is still fed the
+    /// input the rotors deliver. No allocation. Returns the axes the torques
+    /// are allocated on, or `None` with ideal actuation (no rotors, nothing
+    /// changes).
+    pub fn set_failed_rotors(&mut self, failed: u16) -> Option<ReachableAxes> {
+        let mixer = self.mixer.as_mut()?;
+        let axes = mixer.set_failed_rotors(failed);
+        let failed = mixer.failed_rotors();
+        if !self.started {
+            self.last = Command::safe_idle(self.mixer.as_ref());
+        }
+        self.last.flags.failed_rotors = failed;
+        Some(axes)
+    }
+
     /// Sets the prefilter state, e.g. to start a trajectory from the current
     /// attitude. Returns false, and changes nothing, if a value lies outside
     /// the envelope (|r_i| beyond the angle limit, |ṙ_i| beyond the rate
@@ -514,7 +539,8 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
     }
 
     /// Back to the state after [`AttitudeController::new`]: integral, observer
-    /// and prefilter at zero, the safe idle held.
+    /// and prefilter at zero, the safe idle held. The failed rotors the
+    /// controller was told of stay failed (a reset does not repair them).
     pub fn reset(&mut self) {
         self.assembler.set_integral(Vector3::zeros());
         self.observer.reset();
@@ -634,6 +660,7 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
             Some(mixer) => {
                 let a = mixer.allocate(u_t_request, &u);
                 flags.saturated_rotors = a.saturated_rotors;
+                flags.failed_rotors = mixer.failed_rotors();
                 flags.thrust_limited = a.thrust_limited;
                 flags.yaw_limited |= a.yaw_limited;
                 flags.roll_pitch_limited |= a.roll_pitch_limited;

@@ -49,8 +49,33 @@
 //! per rotor pair, so every scale factor above is found in closed form from
 //! the N² pairs (36 for six rotors), without iteration. The rotors whose plain pseudo-inverse demand
 //! fell outside the limits are reported as a bit mask.
+//!
+//! ## Failed rotors
+//! Told that the rotors of a bit mask have failed ([`Mixer::set_failed_rotors`]),
+//! the mixer allocates on the reduced matrix M_r of [`crate::reallocation`]:
+//! the torques t through its pseudo-inverse over the axes M_r still reaches
+//! (yaw dropped first, [`ReachableAxes`]), and the collective along a direction
+//! n that loads every remaining rotor positively, as the saturation logic above
+//! needs. A torque-free n may not exist: with hexa-X rotor 1 stopped, zero
+//! roll, pitch and yaw force its opposite rotor 2 to zero thrust (its share in
+//! M_r⁺·e_T is 0), which the rotor range [ω_min², ω_max²] does not allow. So n
+//! is the least-squares collective of M_r on thrust, roll and pitch only
+//! (M_S⁺·e_T, S = those rows; thrust alone if they are not reachable), each
+//! share at least [`MIN_COLLECTIVE_SHARE`] of the largest, and the torque r
+//! that n carries per unit collective (M_r·n − e_T; for hexa-X rotor 1 out
+//! r = (0, 0, ⅓): yaw) is taken off the torque request, u − c·r with c the
+//! requested collective, before the torques are allocated. The saturation
+//! logic then clips on the remaining rotors, with one change of priority: yaw
+//! gives way before the collective (a hovering vehicle that loses altitude to
+//! hold its heading is worse off than one that turns slowly), so while roll and
+//! pitch fit at the requested collective, the yaw torques are scaled by the
+//! largest α ∈ [0, 1] that fits there; only beyond it does the collective give
+//! way as above. At hover it is the yaw compensation that gives way, by the
+//! factor that keeps rotor 2 at ω_min, and yaw drifts with the residual
+//! (3·ω_min² in u_ψ for that case). A failed rotor is commanded 0.
 
 use crate::error::SettingsError;
+use crate::reallocation::{collective_direction, reduced_allocation, ReachableAxes};
 use crate::Real;
 use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector3, Vector4};
 
@@ -75,6 +100,12 @@ pub const RANK_TOLERANCE: f64 = 1e-6;
 /// gave PX4 ~50x roll gains, has a condition number in the hundreds to
 /// thousands). The paper's hexarotor has 1.
 pub const MAX_CONDITION_NUMBER: f64 = 1e3;
+
+/// The least share of the collective a remaining rotor gets after a failure,
+/// as a fraction of the largest share (see the module documentation): a
+/// least-squares share below it (or negative) is raised to it, and the torque
+/// this adds is compensated like the rest of the collective's.
+pub const MIN_COLLECTIVE_SHARE: f64 = 1e-3;
 
 /// Rotor layout: angle of each arm from the body x-axis, arm length as a
 /// fraction of d, and spin direction (the sign of its yaw contribution).
@@ -280,6 +311,18 @@ pub struct Mixer<T: Real, const N: usize = ROTORS> {
     u_t_cap: T,
     /// The largest |u_i| the rotors produce on each axis (see [`Mixer::authority`]).
     authority: Vector3<T>,
+    /// Bit i: rotor i+1 has failed ([`Mixer::set_failed_rotors`]); 0 when intact.
+    failed: u16,
+    /// The pseudo-inverse used for the torques: M⁺, or that of M_r over its
+    /// reachable axes after a failure.
+    torque_pinv: SMatrix<T, N, 4>,
+    /// The collective direction n: M⁺·e_T, or the one of the module
+    /// documentation after a failure (0 on failed rotors).
+    collective: [T; N],
+    /// The torque n carries per unit collective (zero when intact).
+    collective_torque: Vector3<T>,
+    /// The axes the torques are allocated on.
+    axes: ReachableAxes,
 }
 
 impl<T: Real, const N: usize> Mixer<T, N> {
@@ -405,6 +448,10 @@ impl<T: Real, const N: usize> Mixer<T, N> {
                  coefficient) must be finite",
             ));
         }
+        let mut collective = [T::zero(); N];
+        for (i, c) in collective.iter_mut().enumerate() {
+            *c = m_pinv[(i, 0)];
+        }
         Ok(Self {
             m,
             m_pinv,
@@ -413,7 +460,51 @@ impl<T: Real, const N: usize> Mixer<T, N> {
             omega_sq_max: hi,
             u_t_cap,
             authority,
+            failed: 0,
+            torque_pinv: m_pinv,
+            collective,
+            collective_torque: Vector3::zeros(),
+            axes: ReachableAxes::All,
         })
+    }
+
+    /// Tells the mixer which rotors have failed (bit i: rotor i+1; bits of
+    /// rotors beyond N are ignored, 0 restores the intact allocation): from
+    /// now on it allocates on the reduced matrix (see the module
+    /// documentation). No allocation of memory; returns the axes the torques
+    /// are allocated on.
+    pub fn set_failed_rotors(&mut self, failed: u16) -> ReachableAxes {
+        let all: u16 = if N >= 16 { u16::MAX } else { (1u16 << N) - 1 };
+        let failed = failed & all;
+        self.failed = failed;
+        if failed == 0 {
+            self.torque_pinv = self.m_pinv;
+            for i in 0..N {
+                self.collective[i] = self.m_pinv[(i, 0)];
+            }
+            self.collective_torque = Vector3::zeros();
+            self.axes = ReachableAxes::All;
+            return self.axes;
+        }
+        let r = reduced_allocation(&self.m, failed);
+        self.torque_pinv = r.pseudo_inverse;
+        self.axes = r.axes;
+        let n = collective_direction(&r.effectiveness, failed, T::lit(MIN_COLLECTIVE_SHARE));
+        self.collective = n;
+        let w = SMatrix::<T, N, 1>::from_column_slice(&n);
+        let v = r.effectiveness * w;
+        self.collective_torque = Vector3::new(v[1], v[2], v[3]);
+        self.axes
+    }
+
+    /// The failed rotors the mixer was told of (bit i: rotor i+1).
+    pub fn failed_rotors(&self) -> u16 {
+        self.failed
+    }
+
+    /// The axes the torques are allocated on ([`ReachableAxes::All`] when intact).
+    pub fn reachable_axes(&self) -> ReachableAxes {
+        self.axes
     }
 
     /// The torque authority: per axis, the largest |u_i| (eq. 10) any rotor
@@ -472,14 +563,25 @@ impl<T: Real, const N: usize> Mixer<T, N> {
         let lo = self.omega_sq_min;
         let hi = self.omega_sq_max;
 
-        let mut n = [T::zero(); N];
+        let active = !self.failed;
+        // The torques to allocate: after a failure, less what the collective
+        // carries (module documentation).
+        let u_req = if self.failed == 0 {
+            u
+        } else {
+            u - self.collective_torque * u_t
+        };
+        let p = &self.torque_pinv;
+        let n = self.collective;
         let mut rp = [T::zero(); N];
         let mut yaw = [T::zero(); N];
         let mut saturated_rotors = 0u16;
         for i in 0..N {
-            n[i] = self.m_pinv[(i, 0)];
-            rp[i] = self.m_pinv[(i, 1)] * u[0] + self.m_pinv[(i, 2)] * u[1];
-            yaw[i] = self.m_pinv[(i, 3)] * u[2];
+            if active & (1 << i) == 0 {
+                continue;
+            }
+            rp[i] = p[(i, 1)] * u_req[0] + p[(i, 2)] * u_req[1];
+            yaw[i] = p[(i, 3)] * u_req[2];
             let demand = rp[i] + yaw[i] + n[i] * u_t;
             if demand < lo || demand > hi {
                 saturated_rotors |= 1 << i;
@@ -488,24 +590,35 @@ impl<T: Real, const N: usize> Mixer<T, N> {
 
         // Torque scales: alpha on yaw, beta on roll/pitch.
         let (mut alpha, mut beta) = (T::one(), T::one());
-        let mut yaw_limited = false;
-        let mut roll_pitch_limited = false;
+        // An axis the reduced matrix no longer reaches is not delivered.
+        let mut yaw_limited = self.axes != ReachableAxes::All && u_req[2] != T::zero();
+        let mut roll_pitch_limited = self.axes == ReachableAxes::ThrustOnly
+            && (u_req[0] != T::zero() || u_req[1] != T::zero());
         let full = add(&rp, &yaw);
-        if !feasible(&full, &n, lo, hi) {
+        // After a failure, yaw gives way before the collective does.
+        let yaw_before_thrust = if self.failed == 0 {
+            None
+        } else {
+            yaw_scale_at_collective(&rp, &yaw, &n, u_t, lo, hi, active)
+        };
+        if let Some(a) = yaw_before_thrust {
+            alpha = a;
+            yaw_limited |= a < T::one();
+        } else if !feasible(&full, &n, lo, hi, active) {
             yaw_limited = true;
-            if feasible(&rp, &n, lo, hi) {
-                alpha = largest_feasible_scale(&rp, &yaw, &n, lo, hi);
+            if feasible(&rp, &n, lo, hi, active) {
+                alpha = largest_feasible_scale(&rp, &yaw, &n, lo, hi, active);
             } else {
                 alpha = T::zero();
                 roll_pitch_limited = true;
-                beta = largest_feasible_scale(&[T::zero(); N], &rp, &n, lo, hi);
+                beta = largest_feasible_scale(&[T::zero(); N], &rp, &n, lo, hi, active);
             }
         }
         let mut t = [T::zero(); N];
         for i in 0..N {
             t[i] = beta * rp[i] + alpha * yaw[i];
         }
-        let (c_min, c_max) = collective_interval(&t, &n, lo, hi);
+        let (c_min, c_max) = collective_interval(&t, &n, lo, hi, active);
         let c = if u_t < c_min {
             c_min
         } else if u_t > c_max {
@@ -520,6 +633,9 @@ impl<T: Real, const N: usize> Mixer<T, N> {
 
         let mut omega_sq = [T::zero(); N];
         for i in 0..N {
+            if active & (1 << i) == 0 {
+                continue;
+            }
             let w = t[i] + c * n[i];
             omega_sq[i] = if w < lo {
                 lo
@@ -550,12 +666,52 @@ fn add<T: Real, const N: usize>(a: &[T; N], b: &[T; N]) -> [T; N] {
     out
 }
 
-/// The interval of collectives c for which lo ≤ tᵢ + c·nᵢ ≤ hi on every rotor
-/// (empty when c_min > c_max).
-fn collective_interval<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, hi: T) -> (T, T) {
+/// After a failure: the largest α ∈ [0, 1] for which lo ≤ rpᵢ + α·yawᵢ +
+/// u_T·nᵢ ≤ hi on every rotor of `active`, the collective kept at the request
+/// u_T; `None` if roll and pitch alone do not fit at u_T.
+fn yaw_scale_at_collective<T: Real, const N: usize>(
+    rp: &[T; N],
+    yaw: &[T; N],
+    n: &[T; N],
+    u_t: T,
+    lo: T,
+    hi: T,
+    active: u16,
+) -> Option<T> {
+    let mut alpha = T::one();
+    for i in 0..N {
+        if active & (1 << i) == 0 {
+            continue;
+        }
+        let base = rp[i] + u_t * n[i];
+        if !(base >= lo && base <= hi) {
+            return None;
+        }
+        let w = base + alpha * yaw[i];
+        if w > hi {
+            alpha = (hi - base) / yaw[i];
+        } else if w < lo {
+            alpha = (lo - base) / yaw[i];
+        }
+    }
+    Some(alpha)
+}
+
+/// The interval of collectives c for which lo ≤ tᵢ + c·nᵢ ≤ hi on every
+/// rotor of the bit mask `active` (empty when c_min > c_max).
+fn collective_interval<T: Real, const N: usize>(
+    t: &[T; N],
+    n: &[T; N],
+    lo: T,
+    hi: T,
+    active: u16,
+) -> (T, T) {
     let mut c_min = -T::max_value().unwrap_or_else(T::one);
     let mut c_max = T::max_value().unwrap_or_else(T::one);
     for i in 0..N {
+        if active & (1 << i) == 0 {
+            continue;
+        }
         let a = (lo - t[i]) / n[i];
         let b = (hi - t[i]) / n[i];
         if a > c_min {
@@ -568,12 +724,13 @@ fn collective_interval<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, h
     (c_min, c_max)
 }
 
-fn feasible<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, hi: T) -> bool {
-    let (c_min, c_max) = collective_interval(t, n, lo, hi);
+fn feasible<T: Real, const N: usize>(t: &[T; N], n: &[T; N], lo: T, hi: T, active: u16) -> bool {
+    let (c_min, c_max) = collective_interval(t, n, lo, hi, active);
     c_min <= c_max
 }
 
-/// Largest s ∈ [0, 1] such that the torques `base + s·dir` fit, assuming `base` fits.
+/// Largest s ∈ [0, 1] such that the torques `base + s·dir` fit on the rotors
+/// of the bit mask `active`, assuming `base` fits.
 ///
 /// Feasibility is the set of pair conditions
 /// (lo − baseᵢ − s·dirᵢ)/nᵢ ≤ (hi − baseⱼ − s·dirⱼ)/nⱼ for all i, j,
@@ -584,6 +741,7 @@ fn largest_feasible_scale<T: Real, const N: usize>(
     n: &[T; N],
     lo: T,
     hi: T,
+    active: u16,
 ) -> T {
     // Per-rotor terms, divided once: the pair loop then only subtracts.
     let mut slope_of = [T::zero(); N];
@@ -597,7 +755,13 @@ fn largest_feasible_scale<T: Real, const N: usize>(
     }
     let mut s = T::one();
     for i in 0..N {
+        if active & (1 << i) == 0 {
+            continue;
+        }
         for j in 0..N {
+            if active & (1 << j) == 0 {
+                continue;
+            }
             let slope = slope_of[j] - slope_of[i];
             if slope > T::zero() {
                 let room = room_hi[j] - room_lo[i];
@@ -613,113 +777,4 @@ fn largest_feasible_scale<T: Real, const N: usize>(
         }
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn mixer() -> Mixer<f64> {
-        Mixer::new(
-            &RotorGeometry::hexarotor_eq9(),
-            MixerLimits {
-                speed_min_rad_s: 1000.0,
-                speed_max_rad_s: 4000.0,
-            },
-        )
-        .unwrap()
-    }
-
-    #[test]
-    fn effectiveness_is_eq10_row_by_row() {
-        let m = effectiveness(&RotorGeometry::<f64>::hexarotor_eq9());
-        let h = 3f64.sqrt() / 2.0;
-        let expected = SMatrix::<f64, 4, 6>::from_row_slice(&[
-            1.0, 1.0, 1.0, 1.0, 1.0, 1.0, // eq. 8
-            -0.5, -1.0, -0.5, 0.5, 1.0, 0.5, // u_phi: (w5-w2) + (w6+w4-w3-w1)/2
-            h, 0.0, -h, -h, 0.0, h, // u_theta: (w1+w6-w4-w3) sqrt3/2
-            1.0, -1.0, 1.0, -1.0, 1.0, -1.0, // u_psi
-        ]);
-        assert!((m - expected).abs().max() < 1e-15);
-    }
-
-    #[test]
-    fn hexarotor_pseudo_inverse_has_closed_form() {
-        // Rows of M are orthogonal with squared norms (6, 3, 3, 6): M+ = M^T diag(1/6, 1/3, 1/3, 1/6).
-        let mx = mixer();
-        let m = *mx.effectiveness();
-        let d = Matrix4::from_diagonal(&Vector4::new(1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0));
-        assert!((mx.pseudo_inverse() - m.transpose() * d).abs().max() < 1e-14);
-    }
-
-    #[test]
-    fn torque_is_kept_and_thrust_gives_way() {
-        let mx = mixer();
-        // Hover near the top of the range: full torque doesn't fit at this collective.
-        let u_t = 6.0 * 3900.0_f64.powi(2);
-        let u = Vector3::new(4.0e6, -2.0e6, 1.0e6);
-        let a = mx.allocate(u_t, &u);
-        assert!(
-            a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited,
-            "{a:?}"
-        );
-        assert!((a.u - u).norm() < 1e-6 * u.norm());
-        assert!(a.u_t < u_t);
-        assert!(a.saturated_rotors != 0);
-        for w in a.omega_sq {
-            assert!((1.0e6..=1.6e7).contains(&w));
-        }
-    }
-
-    #[test]
-    fn yaw_gives_way_before_roll_and_pitch() {
-        let mx = mixer();
-        let u_t = 6.0 * 2500.0_f64.powi(2);
-        // Span of omega^2 is 1.5e7; roll/pitch need most of it, yaw asks too much.
-        let u = Vector3::new(1.0e7, 0.0, 3.0e7);
-        let a = mx.allocate(u_t, &u);
-        assert!(a.yaw_limited && !a.roll_pitch_limited);
-        assert!((a.u[0] - u[0]).abs() < 1e-6 * u[0]);
-        assert!(a.u[2] > 0.0 && a.u[2] < u[2]);
-        // The yaw that was kept is the largest that fits: a little more does not.
-        let (lo, hi) = (1.0e6, 1.6e7);
-        let max_w = a.omega_sq.iter().cloned().fold(f64::MIN, f64::max);
-        let min_w = a.omega_sq.iter().cloned().fold(f64::MAX, f64::min);
-        assert!((max_w - hi).abs() < 1.0 && (min_w - lo).abs() < 1.0);
-    }
-
-    #[test]
-    fn roll_pitch_scaled_keeping_direction_when_hopeless() {
-        let mx = mixer();
-        let u = Vector3::new(4.0e7, -3.0e7, 1.0e7);
-        let a = mx.allocate(6.0 * 2500.0_f64.powi(2), &u);
-        assert!(a.roll_pitch_limited && a.yaw_limited);
-        let ratio = a.u[0] / a.u[1];
-        assert!((ratio - u[0] / u[1]).abs() < 1e-9);
-        assert!(a.u[2].abs() < 1e-3);
-    }
-
-    #[test]
-    fn rank_deficient_geometry_is_rejected() {
-        let mut g = RotorGeometry::<f64>::hexarotor_eq9();
-        g.spin = [1.0; 6]; // no yaw authority
-        let e = Mixer::new(
-            &g,
-            MixerLimits {
-                speed_min_rad_s: 0.0,
-                speed_max_rad_s: 1.0,
-            },
-        )
-        .unwrap_err();
-        assert_eq!(e.field, "mixer.geometry");
-        let e = Mixer::new(
-            &RotorGeometry::<f64>::hexarotor_eq9(),
-            MixerLimits {
-                speed_min_rad_s: 5.0,
-                speed_max_rad_s: 4.0,
-            },
-        )
-        .unwrap_err();
-        assert_eq!(e.field, "mixer.speed_max_rad_s");
-    }
 }

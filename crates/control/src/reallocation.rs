@@ -157,6 +157,45 @@ pub fn reduced_allocation<T: Real, const N: usize>(
     }
 }
 
+/// The collective direction n on the rotors left after `failed` (see
+/// [`crate::mixer`], "Failed rotors"): the least-squares collective of `mr`
+/// (M_r, failed columns zero) on thrust, roll and pitch, M_S⁺·e_T with S
+/// those rows if they pass the rank test, else on thrust alone; each remaining
+/// rotor's share raised to at least `min_share` times the largest; 0 on failed
+/// rotors. With every rotor failed, all zero.
+pub fn collective_direction<T: Real, const N: usize>(
+    mr: &SMatrix<T, 4, N>,
+    failed: u16,
+    min_share: T,
+) -> [T; N] {
+    let keep = [true, true, true, false];
+    let (r, c) = rows_test(mr, keep);
+    let pinv = if r == 3 && c <= T::lit(MAX_CONDITION_NUMBER) {
+        pinv_rows(mr, keep)
+    } else {
+        None
+    }
+    .or_else(|| pinv_rows(mr, [true, false, false, false]))
+    .unwrap_or_else(SMatrix::zeros);
+    let mut n = [T::zero(); N];
+    let mut top = T::zero();
+    for (i, share) in n.iter_mut().enumerate() {
+        if failed & (1 << i) == 0 {
+            *share = pinv[(i, 0)];
+            if *share > top {
+                top = *share;
+            }
+        }
+    }
+    let floor = min_share * top;
+    for (i, share) in n.iter_mut().enumerate() {
+        if failed & (1 << i) == 0 && !(*share >= floor) {
+            *share = floor;
+        }
+    }
+    n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

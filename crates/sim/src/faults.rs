@@ -13,13 +13,36 @@
 //! flight code's command for that rotor: `off` stops it at once (speed 0, no
 //! spin-down), `stuck` holds it at `stuck_speed_rad_s`, and `efficiency`
 //! follows the command but scales what it produces, ω_i² → η·ω_i², in both
-//! thrust and reaction torque (a damaged propeller). The flight code is not
-//! told (`controller.fault_handling = "none"`): it keeps allocating to all
-//! rotors.
+//! thrust and reaction torque (a damaged propeller).
+//!
+//! `controller.fault_handling` says whether the flight code learns of it:
+//! with `"none"` (the default) it is not told and keeps allocating to all
+//! rotors; with `"known"` (an oracle, for comparison with a detector) the
+//! simulator tells the controller, at the step of each fault's `time_s`, which
+//! rotor failed ([`hexadob_control::AttitudeController::set_failed_rotors`]),
+//! and its mixer allocates on the reduced matrix from then on.
 
 use crate::error::SimError;
 use hexadob_design::error::Num;
 use serde::{Deserialize, Serialize};
+
+/// `controller.fault_handling`: whether the flight code is told of faults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FaultHandling {
+    /// Not told: the controller allocates to every rotor.
+    #[default]
+    None,
+    /// Told at each fault's time which rotor failed (an oracle).
+    Known,
+}
+
+impl FaultHandling {
+    /// Whether it is the default, `"none"`.
+    pub fn is_none(&self) -> bool {
+        *self == FaultHandling::None
+    }
+}
 
 /// What fails.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

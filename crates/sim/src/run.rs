@@ -39,7 +39,7 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::euler_tracking::EulerTracker;
-use crate::faults::FaultSpec;
+use crate::faults::{FaultHandling, FaultSpec};
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
 use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
@@ -513,6 +513,8 @@ impl World {
         // The metrics of step k are added during step k + 1 (see below).
         let mut pending: Option<MetricSample> = None;
         let mut next_fault = 0;
+        let known_faults = self.scenario.controller.fault_handling == FaultHandling::Known;
+        let (mut next_told, mut told) = (0, 0u16);
 
         for k in 0..steps {
             let t_k = k as f64 * h;
@@ -532,6 +534,14 @@ impl World {
                 let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
                 (EulerAngles::from_angles(&eta_meas), omega_meas)
             };
+            if known_faults {
+                // The oracle: the controller learns of each fault at its step.
+                while let Some(f) = self.faults.get(next_told).filter(|f| f.time_s <= t_k) {
+                    told |= 1 << (f.rotor - 1);
+                    controller.set_failed_rotors(told);
+                    next_told += 1;
+                }
+            }
             let cmd = controller.step(
                 &Measurement {
                     attitude: Attitude::Resolved(euler_in_precision(&measured)),

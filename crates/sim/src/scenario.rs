@@ -29,7 +29,7 @@ use crate::dispersion::DispersionSpec;
 use crate::disturbance::DisturbanceSettings;
 use crate::error::SimError;
 use crate::failure::FailureCriteria;
-use crate::faults::FaultSpec;
+use crate::faults::{FaultHandling, FaultSpec};
 use crate::rotors::RotorSettings;
 use crate::sensors::SensorSettings;
 use crate::vehicle::{VehicleParams, VehicleScales};
@@ -442,7 +442,9 @@ pub enum ObserverStartName {
 /// `pid_bandwidth_rad_s` (triple closed-loop pole of the PID baseline,
 /// default 4, 4, 2), `integral_limit_rad_s` (anti-windup bound on |x3|,
 /// default 1000, i.e. none), `observer_start` (`"bumpless"` | `"zero"`),
-/// `pitch_guard_deg` (default 80).
+/// `pitch_guard_deg` (default 80), `fault_handling` (`"none"` | `"known"`,
+/// default none: whether the flight code is told of the `[[fault]]`s,
+/// [`FaultHandling`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSection {
@@ -491,6 +493,9 @@ pub struct ControllerSection {
     /// |θ| beyond which the controller flags the Euler singularity, deg.
     #[serde(default = "default_pitch_guard_deg")]
     pub pitch_guard_deg: f64,
+    /// Whether the flight code is told of rotor faults (default: not).
+    #[serde(default, skip_serializing_if = "FaultHandling::is_none")]
+    pub fault_handling: FaultHandling,
 }
 
 /// Table 2: Q = diag(700, 700, 700, 1, 1, 1, 0.002, 0.002, 15).
@@ -538,6 +543,7 @@ impl Default for ControllerSection {
             integral_limit_rad_s: default_integral_limit(),
             observer_start: ObserverStartName::Bumpless,
             pitch_guard_deg: default_pitch_guard_deg(),
+            fault_handling: FaultHandling::None,
         }
     }
 }

@@ -69,6 +69,7 @@ pub const PRESETS: &[Preset] = presets![
     "tuned-case3-aggressive",
     "hexa-x-550",
     "quad-x-250",
+    "hexa-x-rotor-out-known",
 ];
 
 impl Preset {
