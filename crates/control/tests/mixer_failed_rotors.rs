@@ -46,6 +46,9 @@ fn rotor_1_out_hovers_on_the_other_five_with_thrust_kept_and_yaw_giving_way() {
     assert!(a.u[0].abs() < 1.0 && a.u[1].abs() < 1.0, "{}", a.u);
     assert!((a.u[2] - 3.0e6).abs() < 1.0, "{}", a.u);
     assert!(a.yaw_limited && !a.thrust_limited && !a.roll_pitch_limited);
+    // Rotor 2 is held at ω_min² and flagged; the failed rotor 1 is commanded
+    // 0 by the failure, not by the limits, and is not flagged saturated.
+    assert_eq!(a.saturated_rotors, 0b10);
 }
 
 #[test]
@@ -61,6 +64,8 @@ fn rotor_1_out_delivers_a_roll_request_exactly_when_it_fits() {
     assert!((a.u - u).norm() < 1e-6 * 1e7, "{} vs {u}", a.u);
     assert!((a.u_t - 5.4e7).abs() < 1.0);
     assert!(!a.yaw_limited && !a.thrust_limited && !a.roll_pitch_limited);
+    // The failed rotor's 0 is not a saturation.
+    assert_eq!(a.saturated_rotors, 0);
 }
 
 #[test]
