@@ -285,4 +285,27 @@ mod tests {
         assert_eq!((r.axes, r.rank), (ReachableAxes::ThrustOnly, 0));
         assert_eq!(r.pseudo_inverse, SMatrix::<f64, 6, 4>::zeros());
     }
+
+    #[test]
+    fn an_ill_conditioned_roll_pitch_pair_falls_back_to_the_thrust_only_collective() {
+        // Thrust (1, 1, 1, 2), roll (1, −1, 1, −1) and a pitch row within 1e-4
+        // of roll: rank 3 on thrust, roll and pitch, but a condition number far
+        // above the limit. The collective then comes from thrust alone,
+        // n = t / |t|² = (1, 1, 1, 2) / 7, not from the least squares over the
+        // three rows (which would mix in the roll row, as t·roll = −1 ≠ 0).
+        let mr = SMatrix::<f64, 4, 4>::from_row_slice(&[
+            1.0, 1.0, 1.0, 2.0, //
+            1.0, -1.0, 1.0, -1.0, //
+            1.0001, -0.9999, 0.9999, -1.0001, //
+            1.0, -1.0, -1.0, 1.0,
+        ]);
+        let (rank, cond) = rows_test(&mr, [true, true, true, false]);
+        assert_eq!(rank, 3);
+        assert!(cond > MAX_CONDITION_NUMBER, "{cond}");
+        let n = collective_direction(&mr, 0, 1e-3);
+        let expected = [1.0 / 7.0, 1.0 / 7.0, 1.0 / 7.0, 2.0 / 7.0];
+        for (a, b) in n.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-12, "{n:?}");
+        }
+    }
 }

@@ -93,3 +93,30 @@ fn a_stopped_pair_drops_yaw_and_says_so() {
     }
     assert!((a.u[0] - 1.0e6).abs() < 1.0, "{}", a.u);
 }
+
+#[test]
+fn on_one_rotor_roll_and_pitch_are_limited_exactly_when_the_request_differs_from_its_torque() {
+    // Rotors 2–6 out: thrust only (rank 1). Rotor 1 alone (90°, CW) makes a
+    // roll torque of its thrust and a yaw torque of minus its thrust (unit arm
+    // and moment ratio here) whatever is asked: a zero torque request is
+    // therefore not delivered, and both flags say so.
+    let mut mx = hexa_x();
+    assert_eq!(mx.set_failed_rotors(0b11_1110), ReachableAxes::ThrustOnly);
+    let a = mx.allocate(4.0e6, &Vector3::zeros());
+    assert_eq!(a.omega_sq, [4.0e6, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    assert!(a.roll_pitch_limited && a.yaw_limited, "{a:?}");
+    assert!(
+        (a.u - Vector3::new(4.0e6, 0.0, -4.0e6)).abs().max() < 1e-6,
+        "{}",
+        a.u
+    );
+    // Asking for exactly the torque it makes: delivered, no flag.
+    let b = mx.allocate(4.0e6, &a.u);
+    assert_eq!(b.omega_sq, a.omega_sq);
+    assert!(!b.roll_pitch_limited && !b.yaw_limited, "{b:?}");
+    // Any other roll or pitch is not, whichever axis differs.
+    for du in [Vector3::new(1.0e5, 0.0, 0.0), Vector3::new(0.0, 1.0e5, 0.0)] {
+        let c = mx.allocate(4.0e6, &(a.u + du));
+        assert!(c.roll_pitch_limited && !c.yaw_limited, "{du} {c:?}");
+    }
+}
