@@ -44,3 +44,20 @@ fn before_its_first_step_it_holds_the_safe_idle_flagged_with_the_mask() {
     // The idle of the reduced mixer: the failed rotor commanded 0.
     assert_eq!(now.omega_sq[2], 0.0);
 }
+
+#[test]
+fn a_reset_holds_the_safe_idle_of_the_reduced_mixer_still_flagged_with_the_mask() {
+    let mut c = controller();
+    let plant = LinearPlant::new(v_nominal() * 1.9);
+    let r = Reference::hold(Vector3::new(0.1, -0.05, 0.02), 6.0 * 2600f64.powi(2));
+    c.step(&plant.measure(), &r, 1e-3);
+    c.set_failed_rotors(0b10_0001);
+    c.reset();
+    // A reset does not repair rotors: the idle it holds is the reduced
+    // mixer's (rotors 1 and 6 commanded 0), and its flags say which failed.
+    let idle = *c.last_command();
+    assert!(idle.flags.safe_idle);
+    assert_eq!(idle.flags.failed_rotors, 0b10_0001);
+    assert_eq!(idle.omega_sq, c.mixer().unwrap().idle().omega_sq);
+    assert_eq!((idle.omega_sq[0], idle.omega_sq[5]), (0.0, 0.0));
+}
