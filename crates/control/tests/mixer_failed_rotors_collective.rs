@@ -50,3 +50,31 @@ fn above_the_top_of_the_range_the_collective_gives_way_and_the_torque_is_kept() 
     // Rotors 4 and 5 were asked beyond ω_max² (the plain demand at u_T).
     assert_eq!(a.saturated_rotors, 0b1_1000);
 }
+
+#[test]
+fn yaw_gives_way_at_the_top_of_the_range_with_the_collective_kept() {
+    // Rotor 1 out, u_T = 5.4e7: bases u_T·n = (0, 6e6, 9e6, 1.5e7, 1.5e7,
+    // 9e6). The yaw column of the reduced pseudo-inverse is (0, ⅓, −¼, 1/12,
+    // 1/12, −¼) (from the hover case: −u_T/3 of yaw moves rotor 2 by −u_T/9,
+    // rotors 3, 6 by u_T/12, rotors 4, 5 by −u_T/36). Asking u_ψ = 4.2e7 leaves
+    // 4.2e7 − u_T/3 = 2.4e7 to allocate, +2e6 on rotors 4 and 5: 1.7e7 >
+    // ω_max², so yaw is scaled by α = (1.6e7 − 1.5e7)/2e6 = ½ at the top of
+    // the range: ω² = (0, 1e7, 6e6, 1.6e7, 1.6e7, 6e6), thrust kept, yaw
+    // delivered u_T/3 + ½·2.4e7 = 3e7.
+    let mx = hexa_x_rotor_1_out();
+    let u_t = 5.4e7;
+    let a = mx.allocate(u_t, &Vector3::new(0.0, 0.0, 4.2e7));
+    let want = [0.0, 1.0e7, 6.0e6, 1.6e7, 1.6e7, 6.0e6];
+    for (got, want) in a.omega_sq.iter().zip(want) {
+        assert!((got - want).abs() < 1e-6 * 1.6e7, "{:?}", a.omega_sq);
+    }
+    assert!(a.yaw_limited, "{a:?}");
+    assert!(!a.thrust_limited && !a.roll_pitch_limited, "{a:?}");
+    assert!((a.u_t - u_t).abs() < 1e-6 * u_t, "{}", a.u_t);
+    assert!(
+        (a.u - Vector3::new(0.0, 0.0, 3.0e7)).abs().max() < 1.0,
+        "{}",
+        a.u
+    );
+    assert_eq!(a.saturated_rotors, 0b1_1000);
+}
