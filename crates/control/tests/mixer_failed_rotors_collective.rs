@@ -1,7 +1,7 @@
-//! The mixer told of a failed rotor, where roll and pitch do not fit at the
-//! requested collective: the collective gives way (hexa-X, PX4's order, with
-//! rotor 1 out; the shares worked by hand in `mixer_failed_rotors.rs`).
-
+//! Which gives way at the edges of the rotor range, the collective or yaw:
+//! after a failure (hexa-X, PX4's order, rotor 1 out; the shares worked by
+//! hand in `mixer_failed_rotors.rs`) yaw first while roll and pitch fit at the
+//! requested collective, the collective otherwise; intact, the collective.
 use hexadob_control::mixer::{Mixer, MixerLimits, RotorGeometry};
 use nalgebra::Vector3;
 
@@ -77,4 +77,33 @@ fn yaw_gives_way_at_the_top_of_the_range_with_the_collective_kept() {
         a.u
     );
     assert_eq!(a.saturated_rotors, 0b1_1000);
+}
+
+#[test]
+fn intact_the_collective_gives_way_before_yaw() {
+    // The change of priority is for failures only. The paper's hexarotor
+    // (eq. 9), intact: n = 1/6 each, yaw column ±1/6. At u_T = 6·3500² =
+    // 7.35e7 a yaw of 2.4e7 asks ±4e6 on top of 1.225e7: 1.625e7 > ω_max² on
+    // rotors 1, 3, 5. The full torque fits for c/6 + 4e6 ≤ 1.6e7 and
+    // c/6 − 4e6 ≥ 1e6, so the collective moves to the nearest c = 7.2e7 and
+    // yaw is delivered whole: ω² = 1.6e7 on rotors 1, 3, 5, 8e6 on 2, 4, 6.
+    let mx = Mixer::new(
+        &RotorGeometry::<f64>::hexarotor_eq9(),
+        MixerLimits {
+            speed_min_rad_s: 1000.0,
+            speed_max_rad_s: 4000.0,
+        },
+    )
+    .unwrap();
+    let u = Vector3::new(0.0, 0.0, 2.4e7);
+    let a = mx.allocate(7.35e7, &u);
+    let want = [1.6e7, 8.0e6, 1.6e7, 8.0e6, 1.6e7, 8.0e6];
+    for (got, want) in a.omega_sq.iter().zip(want) {
+        assert!((got - want).abs() < 1e-6 * 1.6e7, "{:?}", a.omega_sq);
+    }
+    assert!(a.thrust_limited, "{a:?}");
+    assert!(!a.yaw_limited && !a.roll_pitch_limited, "{a:?}");
+    assert!((a.u_t - 7.2e7).abs() < 1e-6 * 7.2e7, "{}", a.u_t);
+    assert!((a.u - u).abs().max() < 1.0, "{}", a.u);
+    assert_eq!(a.saturated_rotors, 0b01_0101);
 }
