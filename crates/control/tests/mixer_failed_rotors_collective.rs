@@ -2,6 +2,7 @@
 //! after a failure (hexa-X, PX4's order, rotor 1 out; the shares worked by
 //! hand in `mixer_failed_rotors.rs`) yaw first while roll and pitch fit at the
 //! requested collective, the collective otherwise; intact, the collective.
+
 use hexadob_control::mixer::{Mixer, MixerLimits, RotorGeometry};
 use nalgebra::Vector3;
 
