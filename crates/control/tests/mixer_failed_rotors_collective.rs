@@ -108,3 +108,30 @@ fn intact_the_collective_gives_way_before_yaw() {
     assert!((a.u - u).abs().max() < 1.0, "{}", a.u);
     assert_eq!(a.saturated_rotors, 0b01_0101);
 }
+
+#[test]
+fn the_yaw_scale_set_by_one_rotor_is_the_one_the_later_rotors_are_checked_at() {
+    // Rotor 1 out, u_T = 5.4e7, u_ψ = −1.2e7: −1.2e7 − u_T/3 = −3e7 to
+    // allocate, −1e7 on rotor 2 (base 6e6) and +7.5e6 on rotors 3 and 6 (base
+    // 9e6). Rotor 2 binds first, α = (1e6 − 6e6)/(−1e7) = ½; at that α rotors 3
+    // and 6 fit (1.275e7), although the full yaw would put them at 1.65e7 >
+    // ω_max². ω² = (0, 1e6, 1.275e7, 1.375e7, 1.375e7, 1.275e7), yaw delivered
+    // u_T/3 − ½·3e7 = 3e6.
+    let mx = hexa_x_rotor_1_out();
+    let u_t = 5.4e7;
+    let a = mx.allocate(u_t, &Vector3::new(0.0, 0.0, -1.2e7));
+    let want = [0.0, 1.0e6, 1.275e7, 1.375e7, 1.375e7, 1.275e7];
+    for (got, want) in a.omega_sq.iter().zip(want) {
+        assert!((got - want).abs() < 1e-6 * 1.6e7, "{:?}", a.omega_sq);
+    }
+    assert!(
+        a.yaw_limited && !a.thrust_limited && !a.roll_pitch_limited,
+        "{a:?}"
+    );
+    assert!(
+        (a.u - Vector3::new(0.0, 0.0, 3.0e6)).abs().max() < 1.0,
+        "{}",
+        a.u
+    );
+    assert_eq!(a.saturated_rotors, 0b10_0110);
+}
