@@ -74,6 +74,11 @@ pub enum FeedbackLaw<T: Real> {
 
 /// How the observer states start on the first step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum ObserverStart {
     /// q1 = q2 = 0, as a simulation of eqs. 31–32 from rest starts.
     Zero,

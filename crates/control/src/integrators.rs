@@ -23,13 +23,17 @@ use crate::Real;
 
 /// How the observer's ODE (eqs. 31, 32) is stepped on the flight computer (Remark 8).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Discretization {
     /// Forward Euler, first order.
+    #[cfg_attr(feature = "serde", serde(rename = "euler"))]
     Euler,
     /// Classical fourth-order Runge–Kutta, input held over the step.
     #[default]
+    #[cfg_attr(feature = "serde", serde(rename = "rk4"))]
     RungeKutta4,
     /// Two-step Adams–Bashforth, second order; its first step is taken by Euler.
+    #[cfg_attr(feature = "serde", serde(rename = "ab2"))]
     AdamsBashforth2,
 }
 

@@ -8,12 +8,10 @@
 //!   (see `hexadob_control::pid`); no observer.
 
 use crate::error::SimError;
-use crate::scenario::{
-    ActuatorModel, ControllerKind, ObserverStartName, Precision, ReferenceKind, Scenario,
-};
+use crate::scenario::{ActuatorModel, ControllerKind, Precision, ReferenceKind, Scenario};
 use hexadob_control::{
     AttitudeController, ControllerSettings, FeedbackLaw, InputEnvelope, Mixer, MixerLimits,
-    ObserverSettings, ObserverStart, PidGains, Real, RotorGeometry,
+    ObserverSettings, PidGains, Real, RotorGeometry,
 };
 use hexadob_design::error::Num;
 use hexadob_design::linalg::eigenvalues;
@@ -192,13 +190,10 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
         observer: ObserverSettings {
             g_obs_rad_s: design.observer_bandwidth_rad_s.map(T::lit),
             v_nominal: v,
-            discretization: c.discretization.into(),
+            discretization: c.discretization,
             enabled: c.kind == ControllerKind::LqrDob,
         },
-        observer_start: match c.observer_start {
-            ObserverStartName::Zero => ObserverStart::Zero,
-            ObserverStartName::Bumpless => ObserverStart::Bumpless,
-        },
+        observer_start: c.observer_start,
         integral_limit_rad_s: Vector3::repeat(T::lit(c.integral_limit_rad_s)),
         freeze_integral_on_saturation: true,
         pitch_guard_rad: T::lit(c.pitch_guard_deg.to_radians()),

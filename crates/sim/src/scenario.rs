@@ -33,6 +33,7 @@ use crate::faults::{FaultHandling, FaultSpec};
 use crate::rotors::RotorSettings;
 use crate::sensors::SensorSettings;
 use crate::vehicle::{VehicleParams, VehicleScales};
+use hexadob_control::{Discretization, ObserverStart};
 use serde::{Deserialize, Serialize};
 
 /// A complete scenario.
@@ -386,29 +387,6 @@ pub enum ControllerKind {
     Pid,
 }
 
-/// The observer's discretisation (Remark 8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DiscretizationName {
-    /// Forward Euler.
-    Euler,
-    /// Classical RK4.
-    #[default]
-    Rk4,
-    /// Two-step Adams–Bashforth.
-    Ab2,
-}
-
-impl From<DiscretizationName> for hexadob_control::Discretization {
-    fn from(d: DiscretizationName) -> Self {
-        match d {
-            DiscretizationName::Euler => Self::Euler,
-            DiscretizationName::Rk4 => Self::RungeKutta4,
-            DiscretizationName::Ab2 => Self::AdamsBashforth2,
-        }
-    }
-}
-
 /// Floating-point type of the flight code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -418,17 +396,6 @@ pub enum Precision {
     /// Double precision.
     #[default]
     F64,
-}
-
-/// How the observer states start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ObserverStartName {
-    /// q1 = q2 = 0.
-    Zero,
-    /// Δ̂(0) = 0 whatever the initial error.
-    #[default]
-    Bumpless,
 }
 
 /// `[controller]`.
@@ -471,7 +438,7 @@ pub struct ControllerSection {
     pub observer_bandwidth_rad_s: [f64; 3],
     /// Observer discretisation (Remark 8).
     #[serde(default)]
-    pub discretization: DiscretizationName,
+    pub discretization: Discretization,
     /// Controller rate, Hz.
     #[serde(default = "default_rate_hz")]
     pub rate_hz: f64,
@@ -489,7 +456,7 @@ pub struct ControllerSection {
     pub integral_limit_rad_s: f64,
     /// Observer start.
     #[serde(default)]
-    pub observer_start: ObserverStartName,
+    pub observer_start: ObserverStart,
     /// |θ| beyond which the controller flags the Euler singularity, deg.
     #[serde(default = "default_pitch_guard_deg")]
     pub pitch_guard_deg: f64,
@@ -536,12 +503,12 @@ impl Default for ControllerSection {
             q_diag: table2_q(),
             r_diag: table2_r(),
             observer_bandwidth_rad_s: table2_g(),
-            discretization: DiscretizationName::Rk4,
+            discretization: Discretization::RungeKutta4,
             rate_hz: default_rate_hz(),
             precision: Precision::F64,
             pid_bandwidth_rad_s: default_pid_bandwidth(),
             integral_limit_rad_s: default_integral_limit(),
-            observer_start: ObserverStartName::Bumpless,
+            observer_start: ObserverStart::Bumpless,
             pitch_guard_deg: default_pitch_guard_deg(),
             fault_handling: FaultHandling::None,
         }

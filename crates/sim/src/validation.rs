@@ -4,11 +4,9 @@
 //! ([`crate::disturbance::MAX_TABLE_BYTES`]).
 
 use crate::error::{require_each, require_finite, require_positive, SimError};
-use crate::scenario::{
-    ActuatorModel, ControllerKind, DiscretizationName, ReferenceKind, Scenario, MAX_CONTROL_STEPS,
-};
+use crate::scenario::{ActuatorModel, ControllerKind, ReferenceKind, Scenario, MAX_CONTROL_STEPS};
 use hexadob_control::bounds::stability_limit;
-use hexadob_control::InputEnvelope;
+use hexadob_control::{Discretization, InputEnvelope};
 use hexadob_design::error::Num;
 
 /// The most `[[fault]]` entries a scenario may have.
@@ -225,11 +223,11 @@ impl Scenario {
         let c = &self.controller;
         let envelope = InputEnvelope::at_rate_hz(c.rate_hz);
         let h_max_s = envelope.dt_max_s();
-        let limit = stability_limit(c.discretization.into());
+        let limit = stability_limit(c.discretization);
         let method = match c.discretization {
-            DiscretizationName::Euler => "euler",
-            DiscretizationName::Rk4 => "rk4",
-            DiscretizationName::Ab2 => "ab2",
+            Discretization::Euler => "euler",
+            Discretization::RungeKutta4 => "rk4",
+            Discretization::AdamsBashforth2 => "ab2",
         };
         for (i, g) in c.observer_bandwidth_rad_s.iter().enumerate() {
             // g and rate_hz are positive and finite (checked above).
@@ -345,7 +343,7 @@ impl Scenario {
 mod tests {
     use super::*;
 
-    fn scenario(kind: ControllerKind, method: DiscretizationName, g: [f64; 3]) -> Scenario {
+    fn scenario(kind: ControllerKind, method: Discretization, g: [f64; 3]) -> Scenario {
         let mut s = Scenario::default();
         s.controller.kind = kind;
         s.controller.discretization = method;
@@ -357,11 +355,11 @@ mod tests {
 
     #[test]
     fn observer_bandwidths_beyond_the_discretisations_limit_are_refused_with_the_limit() {
-        use DiscretizationName::*;
+        use Discretization::*;
         for (method, limit, g_max_text) in [
             (Euler, 2.0, "512"),
-            (Rk4, 2.78, "711.68"),
-            (Ab2, 1.0, "256"),
+            (RungeKutta4, 2.78, "711.68"),
+            (AdamsBashforth2, 1.0, "256"),
         ] {
             let g_max = limit * 256.0;
             for kind in [ControllerKind::Lqr, ControllerKind::LqrDob] {

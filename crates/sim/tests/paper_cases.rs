@@ -209,9 +209,9 @@ fn zero_observer_start_kicks_by_g_squared_x1_over_v_and_bumpless_does_not() {
     let mut s = preset(CASE3_HOVER);
     s.simulation.initial_attitude_deg = [-1.0, 1.0, 0.0];
     s.simulation.duration_s = 0.2;
-    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Bumpless;
+    s.controller.observer_start = hexadob_control::ObserverStart::Bumpless;
     let bumpless = run(&s);
-    s.controller.observer_start = hexadob_sim::scenario::ObserverStartName::Zero;
+    s.controller.observer_start = hexadob_control::ObserverStart::Zero;
     let zero = run(&s);
     let g = s.controller.observer_bandwidth_rad_s;
     let v = s.vehicle.v_diag();
