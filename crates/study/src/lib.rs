@@ -7,6 +7,7 @@
 //! | [`scenario_diff`] | two scenarios compared field by field (what the tuned runs change besides the gains) |
 //! | [`campaign`](mod@campaign) | the paper/tuned campaign of section 5 as data: run ids and their scenarios |
 //! | [`tuning`] | the tuned design's rules: LQR weights by Bryson's rule, observer bandwidths by the Remark 10 sweep |
+//! | [`tuned_presets`] | the tuned presets' LQR weights generated from Bryson's rule and checked against the files |
 //! | [`claims`] | the claims of section 5, their criteria (thresholds) and verdicts |
 //! | [`campaign_table`] | a Monte Carlo campaign's table, one row per run: `runs.csv` records and `runs.parquet` written to and read from what the caller opens |
 //! | [`montecarlo`] | a Monte Carlo campaign: runs (or a shard of them) in parallel, rows in run order to a sink, the summary with its confidence |
@@ -32,6 +33,7 @@ pub mod scenario_diff;
 pub mod scenario_text;
 pub mod shard_env;
 pub mod shard_merge;
+pub mod tuned_presets;
 pub mod tuning;
 pub mod vs_w;
 

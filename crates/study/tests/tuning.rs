@@ -34,55 +34,6 @@ fn rel_close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * a.abs().max(b.abs())
 }
 
-/// The numbers written after `key` in the `#` comment lines of a preset:
-/// a list in `( )` or `[ ]`, or a single number.
-fn header_numbers(text: &str, key: &str) -> Vec<f64> {
-    let header: String = text
-        .lines()
-        .filter(|l| l.starts_with('#'))
-        .map(|l| l.trim_start_matches('#'))
-        .collect::<Vec<_>>()
-        .join(" ");
-    let start = header
-        .find(key)
-        .unwrap_or_else(|| panic!("header documents `{key}`"))
-        + key.len();
-    let rest = header[start..].trim_start();
-    let (body, _) = if let Some(r) = rest.strip_prefix('(') {
-        r.split_once(')').expect("closing )")
-    } else if let Some(r) = rest.strip_prefix('[') {
-        r.split_once(']').expect("closing ]")
-    } else {
-        let end = rest
-            .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
-            .unwrap_or(rest.len());
-        let number = rest[..end].trim_end_matches('.');
-        return vec![number.parse().expect("a number")];
-    };
-    body.split(',')
-        .map(|x| x.trim().parse().expect("a number"))
-        .collect()
-}
-
-/// The Bryson spec as the preset's header comments state it.
-fn spec_from_header(text: &str) -> BrysonSpec {
-    let three = |key: &str| -> [f64; 3] {
-        let v = header_numbers(text, key);
-        assert_eq!(v.len(), 3, "{key}");
-        [v[0], v[1], v[2]]
-    };
-    let range = header_numbers(text, "rotor range");
-    assert_eq!(range.len(), 2);
-    BrysonSpec {
-        max_attitude_err_rad: three("attitude error e =").map(f64::to_radians),
-        max_rate_err_rad_s: three("error rate edot ="),
-        max_integral_rad_s: three("integral i ="),
-        rotor_speed_min_rad_s: range[0],
-        rotor_speed_max_rad_s: range[1],
-        authority_fraction: header_numbers(text, "authority fraction f =")[0],
-    }
-}
-
 /// The sweep the preset headers document: grid 0.5·2^(k/2) up to 128 rad/s.
 fn documented_grid() -> GGrid {
     GGrid::Geometric {
@@ -245,37 +196,14 @@ fn bryson_spec_is_validated() {
 }
 
 #[test]
-fn presets_hold_the_rules_output() {
+fn presets_fly_the_rules_rotor_range_and_share_their_scenario() {
     let case3_hover = parse(CASE3_HOVER);
     for (name, text) in PRESETS {
         let s = parse(text);
         assert_eq!(s.name, name);
-        // The spec the header documents is the library's, and the weights are its output.
-        let spec = spec_from_header(text);
-        let lib = BrysonSpec::project_tuned();
-        for j in 0..3 {
-            assert!(rel_close(
-                spec.max_attitude_err_rad[j],
-                lib.max_attitude_err_rad[j],
-                1e-15
-            ));
-        }
-        assert_eq!(spec.max_rate_err_rad_s, lib.max_rate_err_rad_s);
-        assert_eq!(spec.max_integral_rad_s, lib.max_integral_rad_s);
-        assert_eq!(spec.authority_fraction, lib.authority_fraction);
-        let (q, r) = bryson_weights(&spec, &s.vehicle).unwrap();
-        for (i, (file, rule)) in s.controller.q_diag.iter().zip(q).enumerate() {
-            assert!(
-                rel_close(*file, rule, 1e-9),
-                "{name}: q_diag[{i}] = {file} but the rule gives {rule}"
-            );
-        }
-        for (j, (file, rule)) in s.controller.r_diag.iter().zip(r).enumerate() {
-            assert!(
-                rel_close(*file, rule, 1e-9),
-                "{name}: r_diag[{j}] = {file} but the rule gives {rule}"
-            );
-        }
+        // The weights are the rule's output (checked bit for bit by
+        // `hexadob_study::tuned_presets`); the rotors fly the range it assumed.
+        let spec = BrysonSpec::project_tuned();
         // The rotors fly the range the rule assumed, around the Table 1 hover speed.
         assert_eq!(s.actuators.model, ActuatorModel::Rotors);
         assert_eq!(s.actuators.speed_min_rad_s, spec.rotor_speed_min_rad_s);
