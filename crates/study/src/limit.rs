@@ -131,6 +131,48 @@ impl LimitSettings {
         }
         Ok(())
     }
+
+    /// [`LimitSettings::validate`], and the field can be swept on `scenario` (it exists,
+    /// is a number, and the scenario's dispersions are valid): all that can be checked
+    /// before any run.
+    pub fn check_on(&self, scenario: &Scenario) -> Result<(), LimitError> {
+        self.validate()?;
+        FieldScale::new(scenario, &self.field)?;
+        Ok(())
+    }
+}
+
+/// Why `LOW:HIGH` is not a bracket ([`parse_bracket`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BracketTextError {
+    /// Not of the form `LOW:HIGH`.
+    #[error("expected LOW:HIGH (e.g. 0.5:4), not {0:?}")]
+    Form(String),
+    /// An end is not a number.
+    #[error("the {end} end {text:?} is not a number")]
+    NotANumber {
+        /// `low` or `high`.
+        end: &'static str,
+        /// What was given.
+        text: String,
+    },
+}
+
+/// Parses `LOW:HIGH` (as `--limit-range` takes it), the search's
+/// [`LimitSettings::bracket`]; its ends are checked by [`LimitSettings::validate`].
+pub fn parse_bracket(text: &str) -> Result<(f64, f64), BracketTextError> {
+    let (a, b) = text
+        .split_once(':')
+        .ok_or_else(|| BracketTextError::Form(text.to_owned()))?;
+    let number = |s: &str, end: &'static str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| BracketTextError::NotANumber {
+                end,
+                text: s.to_owned(),
+            })
+    };
+    Ok((number(a, "low")?, number(b, "high")?))
 }
 
 /// Why a search could not run.
@@ -469,6 +511,19 @@ pub fn find_limit(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn brackets_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_bracket("0.5:4"), Ok((0.5, 4.0)));
+        assert_eq!(parse_bracket(" 1 : 2 "), Ok((1.0, 2.0)));
+        for (text, says) in [
+            ("2", "expected LOW:HIGH (e.g. 0.5:4), not \"2\""),
+            ("a:2", "the low end \"a\" is not a number"),
+            ("1:b", "the high end \"b\" is not a number"),
+        ] {
+            assert_eq!(parse_bracket(text).unwrap_err().to_string(), says, "{text}");
+        }
+    }
 
     #[test]
     fn bad_settings_name_their_flag() {

@@ -96,6 +96,51 @@ impl Shard {
     }
 }
 
+/// Why `I/N` is not a shard ([`Shard::parse`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardTextError {
+    /// Not of the form `I/N`.
+    #[error("expected I/N (e.g. 2/4), not {0:?}")]
+    Form(String),
+    /// I or N is not a whole number.
+    #[error("the shard {part} {text:?} is not a whole number")]
+    NotANumber {
+        /// `index` or `count`.
+        part: &'static str,
+        /// What was given.
+        text: String,
+    },
+    /// I or N is out of range ([`Shard::validate`]).
+    #[error("{0}")]
+    OutOfRange(String),
+}
+
+impl Shard {
+    /// Parses and checks `I/N` (as `--shard` takes it; spaces around the numbers allowed).
+    pub fn parse(text: &str) -> Result<Shard, ShardTextError> {
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| ShardTextError::Form(text.to_owned()))?;
+        let number = |s: &str, part: &'static str| {
+            s.trim()
+                .parse::<u64>()
+                .map_err(|_| ShardTextError::NotANumber {
+                    part,
+                    text: s.to_owned(),
+                })
+        };
+        let shard = Shard {
+            index: number(i, "index")?,
+            count: number(n, "count")?,
+        };
+        shard.validate().map_err(|e| match e {
+            CampaignError::BadShard(why) => ShardTextError::OutOfRange(why),
+            other => ShardTextError::OutOfRange(other.to_string()),
+        })?;
+        Ok(shard)
+    }
+}
+
 /// What to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CampaignSettings {
@@ -371,6 +416,23 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shards_parse_and_bad_ones_say_why() {
+        assert_eq!(Shard::parse("2/4"), Ok(Shard { index: 2, count: 4 }));
+        assert_eq!(Shard::parse(" 1 / 1 "), Ok(Shard::WHOLE));
+        for (text, needle) in [
+            ("2", "expected I/N (e.g. 2/4), not \"2\""),
+            ("a/2", "the shard index \"a\" is not a whole number"),
+            ("1/b", "the shard count \"b\" is not a whole number"),
+            ("0/2", "the shard index must be 1 to 2, not 0"),
+            ("3/2", "the shard index must be 1 to 2, not 3"),
+            ("1/0", "the shard count must be 1 to"),
+        ] {
+            let e = Shard::parse(text).unwrap_err().to_string();
+            assert!(e.starts_with(needle), "{text}: {e}");
+        }
+    }
 
     #[test]
     fn each_metric_reads_the_field_its_name_says() {

@@ -24,11 +24,11 @@ use crate::exit::{bad_input, bad_input_error};
 use crate::out_dir::{print_summary, OutputDir};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::folder::campaign_documents::summary_documents;
 use hexadob_report::folder::campaign_files::{
     open_parquet, read_shard_scenario, read_shard_summary, write_report,
 };
 use hexadob_report::folder::merge_run::{write_merged_runs, MergeRunError};
-use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_merge::{
     check_shards, MergeError, MergedRows, ShardInfo, ShardTable, MAX_SHARDS,
 };
@@ -104,11 +104,10 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
             e @ MergeRunError::Table(_) => anyhow::Error::new(e).context(cannot_write()),
             e @ MergeRunError::Read { .. } => anyhow::Error::new(e),
         })?;
-    let json = summary_json(&summary, &first.scenario, &columns)
-        .context("cannot encode the summary")
+    let documents = summary_documents(&summary, &first.scenario, &columns, scenario_text)
         .with_context(cannot_write)?;
     out.write_and_commit(
-        &[("summary.json", &json), ("scenario.toml", &scenario_text)],
+        &documents.files(),
         |dir| {
             Ok(write_report(
                 dir,

@@ -17,12 +17,13 @@ use crate::progress;
 use crate::scenario_source::{sim_error, ScenarioArgs};
 use anyhow::Context as _;
 use clap::Args;
+use hexadob_report::folder::campaign_documents::{scenario_toml, summary_documents};
 use hexadob_report::folder::campaign_files::write_report;
 use hexadob_report::folder::montecarlo_run::{run_montecarlo_into, MonteCarloRunError};
 use hexadob_report::terminal::campaign_line;
 use hexadob_sim::monte_carlo::MonteCarlo;
+use hexadob_study::limit::parse_bracket;
 use hexadob_study::montecarlo::{CampaignError, CampaignSettings, Shard};
-use hexadob_study::montecarlo_json::summary_json;
 use hexadob_study::shard_env;
 use std::path::PathBuf;
 
@@ -43,7 +44,7 @@ pub struct MonteCarloArgs {
     /// Without it, a Slurm array task runs shard SLURM_ARRAY_TASK_ID -
     /// SLURM_ARRAY_TASK_MIN + 1 of SLURM_ARRAY_TASK_COUNT, and a Kubernetes
     /// Indexed Job's pod shard JOB_COMPLETION_INDEX + 1 of --shards N.
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
     pub shard: Option<Shard>,
     /// N, the shard count with JOB_COMPLETION_INDEX (a Kubernetes Indexed
     /// Job of N completions).
@@ -67,7 +68,7 @@ pub struct MonteCarloArgs {
     /// LOW:HIGH, the range of the multiplier (or value) to bisect, its ends on
     /// opposite sides of P; without it the search steps from the nominal
     /// (doubling while safe, halving while failing).
-    #[arg(long, value_name = "LOW:HIGH", requires = "find_limit", value_parser = limit::parse_range)]
+    #[arg(long, value_name = "LOW:HIGH", requires = "find_limit", value_parser = parse_bracket)]
     pub limit_range: Option<(f64, f64)>,
     /// The bisection stops when the bracket is no wider than this share of
     /// its larger end.
@@ -89,34 +90,6 @@ pub struct MonteCarloArgs {
     /// are kept untouched; a file of the same name as one written is refused).
     #[arg(long)]
     pub force: bool,
-}
-
-/// Parses `I/N`.
-fn parse_shard(text: &str) -> Result<Shard, String> {
-    let (i, n) = text
-        .split_once('/')
-        .ok_or_else(|| format!("expected I/N (e.g. 2/4), not {text:?}"))?;
-    let number = |s: &str, what: &str| {
-        s.trim()
-            .parse::<u64>()
-            .map_err(|_| format!("the shard {what} {s:?} is not a whole number"))
-    };
-    let shard = Shard {
-        index: number(i, "index")?,
-        count: number(n, "count")?,
-    };
-    shard.validate().map_err(|e| match e {
-        CampaignError::BadShard(why) => why,
-        other => other.to_string(),
-    })?;
-    Ok(shard)
-}
-
-/// `scenario.toml` of a campaign's folder.
-fn encode_scenario(scenario: &hexadob_sim::Scenario) -> anyhow::Result<String> {
-    scenario
-        .to_toml_string()
-        .context("cannot encode the scenario")
 }
 
 /// A campaign error as a CLI error: bad settings name their flag, a scenario
@@ -169,12 +142,11 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
     })?;
 
     let (scenario, copies) = loaded.for_run_folder();
-    let json = summary_json(&summary, &loaded.display_name, &columns)
-        .context("cannot encode the summary")
+    let documents = scenario_toml(&scenario)
+        .and_then(|toml| summary_documents(&summary, &loaded.display_name, &columns, toml))
         .with_context(cannot_write)?;
-    let toml = encode_scenario(&scenario).with_context(cannot_write)?;
     out.write_and_commit(
-        &[("summary.json", &json), ("scenario.toml", &toml)],
+        &documents.files(),
         |dir| {
             Ok(write_report(
                 dir,
@@ -199,26 +171,4 @@ pub fn run(args: &MonteCarloArgs) -> anyhow::Result<()> {
             args.out.display(),
         ),
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shards_parse_and_bad_ones_say_why() {
-        assert_eq!(parse_shard("2/4"), Ok(Shard { index: 2, count: 4 }));
-        assert_eq!(parse_shard(" 1 / 1 "), Ok(Shard::WHOLE));
-        for (text, needle) in [
-            ("2", "expected I/N"),
-            ("a/2", "index \"a\""),
-            ("1/b", "count \"b\""),
-            ("0/2", "index must be 1 to 2"),
-            ("3/2", "index must be 1 to 2, not 3"),
-            ("1/0", "count must be 1 to"),
-        ] {
-            let e = parse_shard(text).unwrap_err();
-            assert!(e.contains(needle), "{text}: {e}");
-        }
-    }
 }

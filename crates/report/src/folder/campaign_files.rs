@@ -15,6 +15,7 @@
 use super::figure_files::{write_figure, WriteFigureError};
 use super::input::{read_capped, read_text_capped, ReadError, SERIES_CSV_MAX_BYTES};
 use super::scenario_files::{read_scenario_file, ScenarioFileError};
+use super::write_error::WriteError;
 use crate::campaign::{CampaignCdfs, CampaignReportError, CampaignRows};
 use hexadob_sim::monte_carlo::RowMetrics;
 use hexadob_sim::Scenario;
@@ -29,24 +30,9 @@ use std::path::{Path, PathBuf};
 /// Why a campaign's files cannot be written or read.
 #[derive(Debug, thiserror::Error)]
 pub enum CampaignFilesError {
-    /// A file or folder cannot be created or written.
-    #[error("cannot write {}", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A row cannot be written to `runs.csv`.
-    #[error("cannot write {}", path.display())]
-    Csv {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: csv::Error,
-    },
+    /// A file or folder cannot be created or written, or a row to `runs.csv`.
+    #[error(transparent)]
+    Write(#[from] WriteError),
     /// `runs.parquet` cannot be written.
     #[error("cannot write {}", path.display())]
     Table {
@@ -74,10 +60,7 @@ pub enum CampaignFilesError {
 }
 
 fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> CampaignFilesError + '_ {
-    |source| CampaignFilesError::Write {
-        path: path.to_owned(),
-        source,
-    }
+    |source| WriteError::io(path)(source).into()
 }
 
 /// `runs.csv` and `runs.parquet` of a campaign being written, the same
@@ -97,10 +80,7 @@ impl RunsWriter {
         let file = File::create_new(&csv_path).map_err(write_error(&csv_path))?;
         let mut csv = csv::Writer::from_writer(BufWriter::new(file));
         csv.write_record(header(columns))
-            .map_err(|source| CampaignFilesError::Csv {
-                path: csv_path.clone(),
-                source,
-            })?;
+            .map_err(WriteError::csv(&csv_path))?;
         let parquet_path = dir.join("runs.parquet");
         let file = File::create_new(&parquet_path).map_err(write_error(&parquet_path))?;
         let parquet = ParquetRuns::new(BufWriter::new(file), columns).map_err(|source| {
@@ -121,10 +101,7 @@ impl RunsWriter {
     pub fn push(&mut self, row: TableRow) -> Result<(), CampaignFilesError> {
         self.csv
             .write_record(csv_record(&row))
-            .map_err(|source| CampaignFilesError::Csv {
-                path: self.csv_path.clone(),
-                source,
-            })?;
+            .map_err(WriteError::csv(&self.csv_path))?;
         self.parquet
             .push(row)
             .map_err(|source| CampaignFilesError::Table {
@@ -335,7 +312,7 @@ mod tests {
         // Neither file is replaced.
         assert!(matches!(
             RunsWriter::create(dir.path(), &columns),
-            Err(CampaignFilesError::Write { .. })
+            Err(CampaignFilesError::Write(WriteError::Io { .. }))
         ));
     }
 

@@ -15,14 +15,17 @@
 //! | [`figure_files`] | a figure written as `<stem>.svg` and `<stem>.png`, each atomically |
 //! | [`run_files`] | the files of a run: `timeseries.csv` streamed as it runs, `metrics.json`, `scenario.toml`, its figures |
 //! | [`campaign_files`] | a Monte Carlo campaign's `runs.csv` and `runs.parquet` written together and read back, and its report's files |
+//! | [`campaign_documents`] | a Monte Carlo folder's `summary.json` or `limit.json` and its `scenario.toml`, encoded |
 //! | [`montecarlo_run`] | a Monte Carlo campaign run into a folder: its table streamed, then summarized from it |
 //! | [`merge_run`] | the merged rows of a sharded campaign written into a folder and summarized |
+//! | [`write_error`] | why a file of a run or campaign folder cannot be written (one error for both) |
 //! | [`input`] | input files read with a size cap |
 //! | [`scenario_files`] | a command's scenario with its series files read, and the copies a run folder keeps |
 //!
 //! Nothing here prints; errors carry their sources.
 
 pub mod atomic;
+pub mod campaign_documents;
 pub mod campaign_files;
 pub mod figure_files;
 pub mod input;
@@ -37,6 +40,7 @@ pub mod scenario_files;
 pub mod signals;
 pub mod simulate_run;
 pub mod staging;
+pub mod write_error;
 
 pub use out_dir::{FolderError, OutputDir, NAME_MAX_BYTES};
 

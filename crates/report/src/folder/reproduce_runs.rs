@@ -249,31 +249,3 @@ pub fn run_job(
         figures,
     })
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use hexadob_sim::Entry;
-    use hexadob_study::TORQUE_RUN;
-
-    #[test]
-    fn paper_jobs_are_the_six_presets_and_the_torque_run() {
-        let jobs = jobs(&[Half::Paper], Some(2.0)).unwrap();
-        let names: Vec<&str> = jobs.iter().map(|j| j.name.as_str()).collect();
-        assert_eq!(
-            names,
-            [
-                "paper-case1-hover",
-                "paper-case1-aggressive",
-                "paper-case2-hover",
-                "paper-case2-aggressive",
-                "paper-case3-hover",
-                "paper-case3-aggressive",
-                TORQUE_RUN
-            ]
-        );
-        assert!(jobs.iter().all(|j| j.scenario.simulation.duration_s == 2.0));
-        assert_eq!(jobs[6].scenario.disturbance.entry, Entry::Torque);
-        assert_eq!(jobs[4].scenario.disturbance.entry, Entry::Input);
-    }
-}

@@ -11,6 +11,7 @@
 //! the CSV back gives the recorded values bit for bit.
 
 use super::figure_files::{write_figure, WriteFigureError};
+use super::write_error::WriteError;
 use crate::run_figures::run_figures;
 use crate::TraceBuffer;
 use hexadob_sim::run::{SampleSink, SinkError, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
@@ -32,24 +33,9 @@ pub enum RunFilesError {
         #[source]
         source: std::io::Error,
     },
-    /// A file cannot be written.
-    #[error("cannot write {}", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The CSV header cannot be written.
-    #[error("cannot write {}", path.display())]
-    Csv {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: csv::Error,
-    },
+    /// A file, or the CSV header, cannot be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
     /// The metrics cannot be encoded.
     #[error("cannot encode metrics")]
     Metrics(#[source] serde_json::Error),
@@ -143,12 +129,8 @@ impl<'a> RunRecorder<'a> {
             path: path.to_owned(),
             source,
         })?;
-        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled).map_err(
-            |source| RunFilesError::Csv {
-                path: path.to_owned(),
-                source,
-            },
-        )?;
+        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled)
+            .map_err(WriteError::csv(path))?;
         Ok(RunRecorder {
             path: path.to_path_buf(),
             rows,
@@ -166,10 +148,7 @@ impl<'a> RunRecorder<'a> {
     /// Flushes the file; returns its path and the figures' samples.
     pub fn finish(self) -> Result<(PathBuf, TraceBuffer), RunFilesError> {
         let path = self.path;
-        let cannot_write = |source| RunFilesError::Write {
-            path: path.clone(),
-            source,
-        };
+        let cannot_write = |source| WriteError::io(&path)(source);
         let file = self
             .rows
             .writer
@@ -200,10 +179,7 @@ pub fn metrics_json(metrics: &Metrics) -> Result<String, RunFilesError> {
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, RunFilesError> {
-    std::fs::write(path, bytes).map_err(|source| RunFilesError::Write {
-        path: path.to_owned(),
-        source,
-    })?;
+    std::fs::write(path, bytes).map_err(WriteError::io(path))?;
     Ok(path.to_path_buf())
 }
 

@@ -4,28 +4,15 @@
 //! value), written as `limit.json` and `scenario.toml`, with one line on the
 //! terminal.
 
-use super::{encode_scenario, MonteCarloArgs};
+use super::MonteCarloArgs;
 use crate::exit::bad_input;
 use crate::out_dir::{print_summary, OutputDir};
 use crate::progress;
 use crate::scenario_source::sim_error;
 use anyhow::Context as _;
+use hexadob_report::folder::campaign_documents::limit_documents;
 use hexadob_report::terminal::limit_line;
 use hexadob_study::limit::{find_limit, LimitError, LimitSettings};
-use hexadob_study::montecarlo_json::limit_json;
-
-/// Parses `LOW:HIGH`.
-pub fn parse_range(text: &str) -> Result<(f64, f64), String> {
-    let (a, b) = text
-        .split_once(':')
-        .ok_or_else(|| format!("expected LOW:HIGH (e.g. 0.5:4), not {text:?}"))?;
-    let number = |s: &str, what: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("the {what} end {s:?} is not a number"))
-    };
-    Ok((number(a, "low")?, number(b, "high")?))
-}
 
 fn limit_error(e: LimitError, origin: &str) -> anyhow::Error {
     match e {
@@ -54,12 +41,10 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
             args.seed,
         )
     };
+    // The settings, the field and the dispersions are checked before the folder is touched.
     settings
-        .validate()
+        .check_on(&loaded.scenario)
         .map_err(|e| limit_error(e, &loaded.origin))?;
-    // The field and the dispersions are checked before the folder is touched.
-    hexadob_sim::field_scale::FieldScale::new(&loaded.scenario, field)
-        .map_err(|e| limit_error(e.into(), &loaded.origin))?;
     let out = OutputDir::prepare(&args.out, "montecarlo", args.force)?;
     let cannot_write = || format!("cannot write the results to {}", args.out.display());
     let bar = progress::fraction_bar(format!(
@@ -76,16 +61,9 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
     let search = result.map_err(|e| limit_error(e, &loaded.origin))?;
 
     let (scenario, copies) = loaded.for_run_folder();
-    let json = limit_json(&search, &loaded.display_name)
-        .context("cannot encode limit.json")
-        .with_context(cannot_write)?;
-    let toml = encode_scenario(&scenario).with_context(cannot_write)?;
-    out.write_and_commit(
-        &[("limit.json", &json), ("scenario.toml", &toml)],
-        |_| Ok(()),
-        &copies,
-        &cannot_write,
-    )?;
+    let documents =
+        limit_documents(&search, &loaded.display_name, &scenario).with_context(cannot_write)?;
+    out.write_and_commit(&documents.files(), |_| Ok(()), &copies, &cannot_write)?;
     print_summary(
         &args.out,
         &format!(
@@ -96,23 +74,4 @@ pub fn run(args: &MonteCarloArgs, field: &str) -> anyhow::Result<()> {
             args.out.display()
         ),
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_parse_and_bad_ones_say_why() {
-        assert_eq!(parse_range("0.5:4"), Ok((0.5, 4.0)));
-        assert_eq!(parse_range(" 1 : 2 "), Ok((1.0, 2.0)));
-        for (text, needle) in [
-            ("2", "expected LOW:HIGH"),
-            ("a:2", "low end \"a\""),
-            ("1:b", "high end \"b\""),
-        ] {
-            let e = parse_range(text).unwrap_err();
-            assert!(e.contains(needle), "{text}: {e}");
-        }
-    }
 }
