@@ -387,6 +387,16 @@ pub enum ControllerKind {
     Pid,
 }
 
+/// The scenario's name of a discretisation (`controller.discretization`, as the
+/// serde names of [`Discretization`]): `euler`, `rk4` or `ab2`.
+pub fn discretization_key(d: Discretization) -> &'static str {
+    match d {
+        Discretization::Euler => "euler",
+        Discretization::RungeKutta4 => "rk4",
+        Discretization::AdamsBashforth2 => "ab2",
+    }
+}
+
 /// Floating-point type of the flight code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -6,7 +6,7 @@
 use crate::error::{require_each, require_finite, require_positive, SimError};
 use crate::scenario::{ActuatorModel, ControllerKind, ReferenceKind, Scenario, MAX_CONTROL_STEPS};
 use hexadob_control::bounds::stability_limit;
-use hexadob_control::{Discretization, InputEnvelope};
+use hexadob_control::InputEnvelope;
 use hexadob_design::error::Num;
 
 /// The most `[[fault]]` entries a scenario may have.
@@ -224,11 +224,7 @@ impl Scenario {
         let envelope = InputEnvelope::at_rate_hz(c.rate_hz);
         let h_max_s = envelope.dt_max_s();
         let limit = stability_limit(c.discretization);
-        let method = match c.discretization {
-            Discretization::Euler => "euler",
-            Discretization::RungeKutta4 => "rk4",
-            Discretization::AdamsBashforth2 => "ab2",
-        };
+        let method = crate::scenario::discretization_key(c.discretization);
         for (i, g) in c.observer_bandwidth_rad_s.iter().enumerate() {
             // g and rate_hz are positive and finite (checked above).
             if g * h_max_s >= limit {
@@ -342,6 +338,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexadob_control::Discretization;
 
     fn scenario(kind: ControllerKind, method: Discretization, g: [f64; 3]) -> Scenario {
         let mut s = Scenario::default();

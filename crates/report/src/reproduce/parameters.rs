@@ -4,7 +4,7 @@
 
 use super::content::{axes3, complex, half_title, runs_of, s, ReportInput, RunRecord};
 use crate::Document;
-use hexadob_sim::scenario::{ActuatorModel, ControllerKind, ReferenceKind};
+use hexadob_sim::scenario::{discretization_key, ActuatorModel, ControllerKind, ReferenceKind};
 use hexadob_sim::{Entry, Scenario};
 use hexadob_study::campaign::{Half, TORQUE_RUN};
 use hexadob_study::claims::num;
@@ -128,10 +128,12 @@ pub(super) fn parameters(doc: &mut Document, input: &ReportInput<'_>, half: Half
             .filter(|r| r.facts.scenario.controller.kind == ControllerKind::LqrDob)
             .map(|r| {
                 format!(
-                    "{}: g = ({}) rad/s, {:?} discretisation",
+                    "{}: g = ({}) rad/s, {} discretisation",
                     r.facts.name,
                     axes3(r.facts.scenario.controller.observer_bandwidth_rad_s, ""),
-                    r.facts.scenario.controller.discretization
+                    capitalised(discretization_key(
+                        r.facts.scenario.controller.discretization
+                    ))
                 )
             })
             .collect();
@@ -310,4 +312,12 @@ fn actuators_word(sc: &Scenario) -> String {
             num(a.motor_time_constant_s)
         ),
     }
+}
+
+/// `word` with its first letter upper case (`rk4` → `Rk4`).
+fn capitalised(word: &str) -> String {
+    let mut chars = word.chars();
+    chars.next().map_or_else(String::new, |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
 }
