@@ -26,6 +26,9 @@
 //! controller rejects more than [`crate::metrics::MAX_REJECTED_FRACTION`] of
 //! its samples (holding its last command instead of using them).
 //!
+//! The faults are stepped in `run/fault_steps.rs` and the divergence checks
+//! live in `run/divergence.rs`.
+//!
 //! ## Recording
 //!
 //! Every `output_every`-th sample goes to a [`SampleSink`] as the loop makes
@@ -39,7 +42,7 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::euler_tracking::EulerTracker;
-use crate::faults::{FaultHandling, FaultSpec};
+use crate::faults::FaultSpec;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
 use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
@@ -48,10 +51,15 @@ use crate::sensors::Sensors;
 use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
-use hexadob_design::error::Num;
 use nalgebra::{Matrix6xX, UnitQuaternion, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
+
+mod divergence;
+mod fault_steps;
+
+use divergence::DivergenceLimits;
+use fault_steps::FaultSteps;
 
 /// One recorded controller sample (one row of `timeseries.csv`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -491,8 +499,10 @@ impl World {
         let substeps = sim.plant_steps_per_control;
         let hp = h / f64::from(substeps);
         let output_every = u64::from(sim.output_every);
-        let max_pitch_rad = sim.max_abs_pitch_deg.to_radians();
-        let max_rate_rad_s = controller.settings().envelope.max_abs_rate_rad_s.to_f64();
+        let limits = DivergenceLimits {
+            max_pitch_rad: sim.max_abs_pitch_deg.to_radians(),
+            max_rate_rad_s: controller.settings().envelope.max_abs_rate_rad_s.to_f64(),
+        };
         let mut acc = MetricsAccumulator::new(sim.settle_time_s());
         let mut recorded = 0u64;
         let mut rejections = Rejections::new(steps);
@@ -512,9 +522,7 @@ impl World {
 
         // The metrics of step k are added during step k + 1 (see below).
         let mut pending: Option<MetricSample> = None;
-        let mut next_fault = 0;
-        let known_faults = self.scenario.controller.fault_handling == FaultHandling::Known;
-        let (mut next_told, mut told) = (0, 0u16);
+        let mut faults = FaultSteps::new(&self.faults, self.scenario.controller.fault_handling);
 
         for k in 0..steps {
             let t_k = k as f64 * h;
@@ -534,14 +542,7 @@ impl World {
                 let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
                 (EulerAngles::from_angles(&eta_meas), omega_meas)
             };
-            if known_faults {
-                // The oracle: the controller learns of each fault at its step.
-                while let Some(f) = self.faults.get(next_told).filter(|f| f.time_s <= t_k) {
-                    told |= 1 << (f.rotor - 1);
-                    controller.set_failed_rotors(told);
-                    next_told += 1;
-                }
-            }
+            faults.tell_controller(t_k, controller);
             let cmd = controller.step(
                 &Measurement {
                     attitude: Attitude::Resolved(euler_in_precision(&measured)),
@@ -556,10 +557,7 @@ impl World {
                 rejections.add(k, t_k, &cmd.flags)?;
             }
             if let Some(bank) = bank.as_deref_mut() {
-                while let Some(f) = self.faults.get(next_fault).filter(|f| f.time_s <= t_k) {
-                    bank.fail(f.rotor - 1, f.effect());
-                    next_fault += 1;
-                }
+                faults.apply_to_bank(t_k, bank);
                 bank.command(&cmd.omega_sq.map(T::to_f64));
             }
             // The torque depends on time only over [t_k, t_k + h]: it is
@@ -621,7 +619,7 @@ impl World {
                 bank.advance(h);
             }
             attitude = *tracker.update(&self.plant.state.q_ib);
-            self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad, max_rate_rad_s)?;
+            limits.check(&self.plant.state, t_k + h, &attitude.eta_rad)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }
@@ -636,75 +634,6 @@ impl World {
             rotors_modelled: bank.is_some(),
             recorded,
         })
-    }
-
-    #[inline]
-    fn check_divergence(
-        &self,
-        t_s: f64,
-        eta: &Vector3<f64>,
-        max_pitch_rad: f64,
-        max_rate_rad_s: f64,
-    ) -> Result<(), SimError> {
-        let s = &self.plant.state;
-        let (q, w) = (&s.q_ib.coords, &s.omega_b_rad_s);
-        // Fast path: the quaternion is finite (its sum is, unless a component is not),
-        // every rate is within the envelope (false for NaN) and the pitch is in range.
-        let q_sum = q[0] + q[1] + q[2] + q[3];
-        if q_sum.is_finite()
-            && w[0].abs() <= max_rate_rad_s
-            && w[1].abs() <= max_rate_rad_s
-            && w[2].abs() <= max_rate_rad_s
-            && eta[1].abs() < max_pitch_rad
-        {
-            return Ok(());
-        }
-        self.divergence(t_s, eta, max_pitch_rad, max_rate_rad_s)
-    }
-
-    /// Why the state failed the fast test of [`World::check_divergence`], if it diverged.
-    #[cold]
-    fn divergence(
-        &self,
-        t_s: f64,
-        eta: &Vector3<f64>,
-        max_pitch_rad: f64,
-        max_rate_rad_s: f64,
-    ) -> Result<(), SimError> {
-        let s = &self.plant.state;
-        let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
-            && s.omega_b_rad_s.iter().all(|x| x.is_finite());
-        if !finite {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: "the vehicle state became non-finite (NaN or infinite): the closed loop is unstable".into(),
-            });
-        }
-        let theta = eta[1];
-        if theta.abs() >= max_pitch_rad {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: format!(
-                    "pitch reached {:.2} deg, beyond max_abs_pitch_deg = {:.2}: the Euler-angle \
-                     error model is singular at 90 deg (Assumption 2, Remark 5)",
-                    theta.to_degrees(),
-                    max_pitch_rad.to_degrees()
-                ),
-            });
-        }
-        let rate = s.omega_b_rad_s.amax();
-        if rate > max_rate_rad_s {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: format!(
-                    "body rate reached {} rad/s, beyond the {} rad/s of the flight code's input \
-                     envelope (it holds its last command from there): the closed loop is lost",
-                    Num(rate),
-                    Num(max_rate_rad_s)
-                ),
-            });
-        }
-        Ok(())
     }
 }
 
