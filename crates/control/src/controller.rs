@@ -53,6 +53,7 @@ use crate::attitude::{Attitude, EulerAngles};
 use crate::bounds::StepLimits;
 use crate::envelope::{clamp_abs, Envelope, InputEnvelope};
 use crate::error::{check_positive, SettingsError};
+use crate::fault_detection::{FaultDetectionSettings, FaultDetector};
 use crate::lqr::LqrGain;
 use crate::mixer::{Mixer, MixerLimits, RotorGeometry, ROTORS};
 use crate::observer::{DisturbanceObserver, ObserverSettings};
@@ -123,6 +124,11 @@ pub struct ControllerSettings<T: Real, const N: usize = ROTORS> {
     /// rotors at 10⁵ rad/s give 2·10¹⁰), so in practice only a bound on
     /// wind-up, far from overflow even in f32.
     pub max_abs_u: Vector3<T>,
+    /// Rotor-loss detection from Δ̂ ([`crate::fault_detection`]): a rotor it
+    /// isolates is failed in the mixer at once, as if told
+    /// ([`AttitudeController::set_failed_rotors`]). Needs a mixer (without one
+    /// it does nothing). Default `None`: off.
+    pub fault_detection: Option<FaultDetectionSettings<T>>,
 }
 
 impl<T: Real> ControllerSettings<T, ROTORS> {
@@ -146,6 +152,7 @@ impl<T: Real> ControllerSettings<T, ROTORS> {
             mixer_effectiveness: None,
             envelope: InputEnvelope::at_rate_hz(T::lit(1000.0)),
             max_abs_u: Vector3::repeat(T::lit(1e12)),
+            fault_detection: None,
         }
     }
 
@@ -175,6 +182,7 @@ impl<T: Real> ControllerSettings<T, ROTORS> {
             mixer_effectiveness: Some(effectiveness),
             envelope: self.envelope,
             max_abs_u: self.max_abs_u,
+            fault_detection: self.fault_detection,
         }
     }
 }
@@ -206,6 +214,14 @@ impl<T: Real, const N: usize> ControllerSettings<T, N> {
         };
         let limits = crate::bounds::build(self, mixer.as_ref())?;
         observer.set_limits(limits.delta_max, limits.q1_max);
+        let detector = match (self.fault_detection, &mixer) {
+            (Some(d), Some(_)) => Some(FaultDetector::new(d)?),
+            (Some(d), None) => {
+                d.validate()?;
+                None
+            }
+            (None, _) => None,
+        };
         Ok(Parts {
             law,
             observer,
@@ -214,6 +230,7 @@ impl<T: Real, const N: usize> ControllerSettings<T, N> {
             mixer,
             envelope,
             limits,
+            detector,
         })
     }
 }
@@ -242,6 +259,7 @@ struct Parts<T: Real, const N: usize> {
     mixer: Option<Mixer<T, N>>,
     envelope: Envelope<T>,
     limits: StepLimits<T>,
+    detector: Option<FaultDetector<T, N>>,
 }
 
 /// One sample of the vehicle's state, as the estimator delivers it.
@@ -365,9 +383,13 @@ pub struct Flags {
     /// command is the safe idle (see the module documentation).
     pub safe_idle: bool,
     /// Bit i: the controller was told that rotor i+1 has failed
-    /// ([`AttitudeController::set_failed_rotors`]); the mixer allocates
+    /// ([`AttitudeController::set_failed_rotors`]) or that its fault detector
+    /// isolated it (then also in `detected_rotors`); the mixer allocates
     /// without it.
     pub failed_rotors: u16,
+    /// Bit i: the fault detector ([`crate::fault_detection`]) isolated rotor
+    /// i+1 (latched: it stays isolated, also through a reset).
+    pub detected_rotors: u16,
 }
 
 impl Flags {
@@ -464,6 +486,7 @@ pub struct AttitudeController<T: Real, const N: usize = ROTORS> {
     mixer: Option<Mixer<T, N>>,
     envelope: Envelope<T>,
     limits: StepLimits<T>,
+    detector: Option<FaultDetector<T, N>>,
     started: bool,
     last: Command<T, N>,
 }
@@ -483,6 +506,7 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
             mixer: parts.mixer,
             envelope: parts.envelope,
             limits: parts.limits,
+            detector: parts.detector,
             started: false,
             last,
         })
@@ -510,16 +534,30 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
     /// yaw first) and the flags report the mask; the observer is still fed the
     /// input the rotors deliver. No allocation. Returns the axes the torques
     /// are allocated on, or `None` with ideal actuation (no rotors, nothing
-    /// changes).
+    /// changes). Rotors the fault detector isolated stay failed whatever the
+    /// mask.
     pub fn set_failed_rotors(&mut self, failed: u16) -> Option<ReachableAxes> {
+        let detected = self.detected_rotors();
         let mixer = self.mixer.as_mut()?;
-        let axes = mixer.set_failed_rotors(failed);
+        let axes = mixer.set_failed_rotors(failed | detected);
         let failed = mixer.failed_rotors();
         if !self.started {
             self.last = Command::safe_idle(self.mixer.as_ref());
+            self.last.flags.detected_rotors = detected;
         }
         self.last.flags.failed_rotors = failed;
         Some(axes)
+    }
+
+    /// The rotors the fault detector has isolated (bit i: rotor i+1; 0
+    /// without a detector).
+    pub fn detected_rotors(&self) -> u16 {
+        self.detector.as_ref().map_or(0, FaultDetector::isolated)
+    }
+
+    /// The fault detector, when configured and there is a mixer.
+    pub fn fault_detector(&self) -> Option<&FaultDetector<T, N>> {
+        self.detector.as_ref()
     }
 
     /// Sets the prefilter state, e.g. to start a trajectory from the current
@@ -549,6 +587,7 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
         }
         self.started = false;
         self.last = Command::safe_idle(self.mixer.as_ref());
+        self.last.flags.detected_rotors = self.detected_rotors();
     }
 
     /// The input envelope in use, as set.
@@ -645,6 +684,25 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
             clamp_abs(u_raw[2], lim[2]),
         );
 
+        // Fault detection (crate::fault_detection) on Δ̂, built under the
+        // rotor speeds of the last command; an isolated rotor is failed in
+        // the mixer before this step's allocation.
+        if let (Some(detector), Some(mixer), true) =
+            (self.detector.as_mut(), self.mixer.as_mut(), dt_ok && !fresh)
+        {
+            let isolated = detector.update(
+                &delta_hat,
+                mixer.effectiveness(),
+                &self.last.omega_sq,
+                mixer.failed_rotors(),
+                self.last.u_t,
+                h,
+            );
+            if let Some(j) = isolated {
+                mixer.set_failed_rotors(mixer.failed_rotors() | (1 << j));
+            }
+        }
+
         // 6. Allocation.
         let u_t_request = reference.u_t();
         let mut flags = Flags {
@@ -661,6 +719,7 @@ impl<T: Real, const N: usize> AttitudeController<T, N> {
                 let a = mixer.allocate(u_t_request, &u);
                 flags.saturated_rotors = a.saturated_rotors;
                 flags.failed_rotors = mixer.failed_rotors();
+                flags.detected_rotors = self.detector.as_ref().map_or(0, FaultDetector::isolated);
                 flags.thrust_limited = a.thrust_limited;
                 flags.yaw_limited |= a.yaw_limited;
                 flags.roll_pitch_limited |= a.roll_pitch_limited;

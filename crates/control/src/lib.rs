@@ -43,6 +43,8 @@
 //!   exactly.
 //! - [`mixer`]: airframe geometry → effectiveness matrix (eqs. 8–10),
 //!   minimum-norm allocation with thrust-first desaturation.
+//! - [`fault_detection`]: rotor-loss detection and isolation from Δ̂ (a
+//!   lost rotor's torque along its effectiveness column).
 //! - [`pid`]: a per-axis PID on the same error signals, the classic baseline.
 //! - [`envelope`]: the input envelope (design rate, accepted ranges of h,
 //!   angles and rates) outside which a sample changes no state.
@@ -94,6 +96,7 @@ pub mod bounds;
 pub mod controller;
 pub mod envelope;
 pub mod error;
+pub mod fault_detection;
 pub mod integrators;
 pub mod interface;
 pub mod lqr;

@@ -108,6 +108,7 @@ fn f32_and_f64_controllers_agree() {
         mixer_effectiveness: None,
         envelope: hexadob_control::InputEnvelope::at_rate_hz(1000.0),
         max_abs_u: s64.max_abs_u.cast(),
+        fault_detection: None,
     };
     let mut c32 = AttitudeController::new(s32).unwrap();
     let mut worst: f64 = 0.0;

@@ -405,6 +405,44 @@ pub fn rotors_figure(samples: &TraceBuffer, title: &str, ctx: &RunContext) -> Fi
     Figure::new(format!("{title}: rotors"), 1, vec![panel])
 }
 
+/// Marks, in every panel of `figure`, the time of the run's first fault
+/// (red, dashed) and of its detection (purple: when the flight code
+/// learned of a failed rotor, told or by its detector), as vertical lines
+/// across the panel's range of values.
+pub fn mark_fault(figure: &mut Figure, fault: &hexadob_sim::metrics::FaultMetrics) {
+    let marks = [
+        (fault.time_s, "fault", LineStyle::dashed(Color::Red)),
+        (
+            fault.detected_at_s,
+            "detected",
+            LineStyle::solid(Color::Purple),
+        ),
+    ];
+    for panel in &mut figure.panels {
+        let (lo, hi) = panel
+            .series
+            .iter()
+            .flat_map(|s| s.y.iter().copied())
+            .filter(|y| y.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+                (lo.min(y), hi.max(y))
+            });
+        if lo > hi {
+            continue;
+        }
+        for (t, label, style) in marks {
+            if let Some(t) = t {
+                panel.series.push(Series::new(
+                    label,
+                    vec![t, t],
+                    vec![lo, hi],
+                    style.with_width(1),
+                ));
+            }
+        }
+    }
+}
+
 /// Every figure of a run of `scenario` with its file stem: `attitude`,
 /// `errors`, `inputs`, `disturbance`, and `rotors` when rotors are modelled.
 pub fn run_figures(
@@ -448,7 +486,7 @@ mod tests {
                     delta_hat: [t; 3],
                     delta: [2.0 * t; 3],
                     w: [5.0; 3],
-                    rotor_speed_rad_s: [2900.0; 6],
+                    rotor_speed_rad_s: [2900.0; 6].into(),
                 }
             })
             .collect()
@@ -580,5 +618,44 @@ mod tests {
             ..ctx(Entry::Input)
         };
         assert_eq!(rotors_figure(&s, "x", &ideal).panels[0].series.len(), 6);
+    }
+
+    #[test]
+    fn mark_fault_draws_the_fault_and_detection_times_across_each_panel() {
+        let panel = Panel::new("p", "t", "y").with_series(Series::new(
+            "y",
+            vec![0.0, 1.0, 2.0],
+            vec![-3.0, 5.0, 1.0],
+            LineStyle::solid(Color::Blue),
+        ));
+        let mut figure = Figure::new("f", 1, vec![panel.clone(), panel]);
+        let fault = hexadob_sim::metrics::FaultMetrics {
+            time_s: Some(1.0),
+            detected_at_s: Some(1.06),
+            ..Default::default()
+        };
+        mark_fault(&mut figure, &fault);
+        for p in &figure.panels {
+            assert_eq!(p.series.len(), 3);
+            assert_eq!(
+                (p.series[1].label.as_str(), &p.series[1].x[..]),
+                ("fault", &[1.0, 1.0][..])
+            );
+            assert_eq!(p.series[1].y, [-3.0, 5.0]);
+            assert_eq!(
+                (p.series[2].label.as_str(), &p.series[2].x[..]),
+                ("detected", &[1.06, 1.06][..])
+            );
+        }
+        // Never detected ("none"): only the fault is marked.
+        let mut figure = Figure::new("f", 1, vec![figure.panels[0].clone()]);
+        mark_fault(
+            &mut figure,
+            &hexadob_sim::metrics::FaultMetrics {
+                time_s: Some(2.0),
+                ..Default::default()
+            },
+        );
+        assert_eq!(figure.panels[0].series.len(), 4);
     }
 }

@@ -76,7 +76,9 @@ fn values(s: &Sample) -> [f64; CHANNELS] {
     for (g, values) in groups.iter().enumerate() {
         v[3 * g..3 * g + 3].copy_from_slice(&values[..]);
     }
-    v[21..].copy_from_slice(&s.rotor_speed_rad_s);
+    for (slot, speed) in v[21..].iter_mut().zip(s.rotor_speed_rad_s.iter()) {
+        *slot = *speed;
+    }
     v
 }
 
@@ -277,7 +279,7 @@ mod tests {
             delta_hat: [0.0; 3],
             delta: [0.0; 3],
             w: [1.0; 3],
-            rotor_speed_rad_s: [k as f64; 6],
+            rotor_speed_rad_s: [k as f64; 6].into(),
         }
     }
 

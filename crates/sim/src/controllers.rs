@@ -8,9 +8,11 @@
 //!   (see `hexadob_control::pid`); no observer.
 
 use crate::error::SimError;
+use crate::faults::FaultHandling;
 use crate::scenario::{
     ActuatorModel, ControllerKind, ObserverStartName, Precision, ReferenceKind, Scenario,
 };
+use hexadob_control::fault_detection::FaultDetectionSettings;
 use hexadob_control::{
     AttitudeController, ControllerSettings, FeedbackLaw, InputEnvelope, Mixer, MixerLimits,
     ObserverSettings, ObserverStart, PidGains, Real, RotorGeometry,
@@ -207,6 +209,10 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
         ),
         mixer,
         envelope: InputEnvelope::at_rate_hz(T::lit(c.rate_hz)),
+        // `"observer"`: the flight code detects and isolates a lost rotor
+        // from Δ̂ itself (hexadob_control::fault_detection, its defaults).
+        fault_detection: (c.fault_handling == FaultHandling::Observer)
+            .then(FaultDetectionSettings::default),
         ..ControllerSettings::hexarotor_default(v, design.k.map(T::lit))
     }
 }

@@ -20,7 +20,10 @@
 //! rotors; with `"known"` (an oracle, for comparison with a detector) the
 //! simulator tells the controller, at the step of each fault's `time_s`, which
 //! rotor failed ([`hexadob_control::AttitudeController::set_failed_rotors`]),
-//! and its mixer allocates on the reduced matrix from then on.
+//! and its mixer allocates on the reduced matrix from then on; with
+//! `"observer"` it is not told, but detects and isolates the lost rotor from
+//! its disturbance observer's Δ̂ ([`hexadob_control::fault_detection`]) and
+//! then reallocates in the same way.
 
 use crate::error::SimError;
 use hexadob_design::error::Num;
@@ -35,6 +38,11 @@ pub enum FaultHandling {
     None,
     /// Told at each fault's time which rotor failed (an oracle).
     Known,
+    /// Not told: the flight code detects and isolates a lost rotor from its
+    /// observer's Δ̂ ([`hexadob_control::fault_detection`]) and then
+    /// reallocates as with `Known`. Needs modelled rotors (with ideal
+    /// actuation there is no mixer and nothing to isolate).
+    Observer,
 }
 
 impl FaultHandling {

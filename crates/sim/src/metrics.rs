@@ -15,6 +15,12 @@
 //! `rejected_steps` (samples the controller rejected and held its last command
 //! for: a run fails once more than [`MAX_REJECTED_FRACTION`] of them are),
 //! `steps` (controller steps) and `wall_time_s`.
+//!
+//! A run with `[[fault]]` entries, or in which the flight code's fault
+//! detector isolated a rotor, also has `fault` ([`FaultMetrics`]): when the
+//! first fault happened and to which rotor, when the flight code learned of it
+//! and which rotor it isolated, and the attitude, thrust and yaw-rate figures
+//! after it. Other runs have no `fault` key.
 
 use serde::{Deserialize, Serialize};
 
@@ -84,9 +90,46 @@ pub struct Metrics {
     pub rejected_steps: u64,
     /// Controller steps run.
     pub steps: u64,
+    /// The first fault and its handling (absent without faults or detections).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fault: Option<FaultMetrics>,
     /// Wall-clock time of the closed loop, s (with recording, including the sample sink's
     /// time: `simulate` and `reproduce` write the time series as the loop runs).
     pub wall_time_s: f64,
+}
+
+/// How long after a fault the attitude must have settled for
+/// [`FaultMetrics::attitude_bound_after_deg`], s (the rotor-failure bar:
+/// within 1° from 2 s after the fault).
+pub const FAULT_SETTLE_S: f64 = 2.0;
+
+/// The first fault of a run and what the flight code made of it; `None`
+/// (JSON `null`) where a figure does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultMetrics {
+    /// When the first `[[fault]]` happened, s (`None`: the run has none).
+    pub time_s: Option<f64>,
+    /// Its rotor, 1-based (`None`: no fault).
+    pub rotor: Option<usize>,
+    /// When the flight code learned of a failed rotor: the step the oracle
+    /// told it (`"known"`) or its detector isolated one (`"observer"`), s;
+    /// `None` if never (always with `"none"`). A detection before `time_s`,
+    /// or without any fault, is a false alarm.
+    pub detected_at_s: Option<f64>,
+    /// The rotor it learned of first, 1-based.
+    pub isolated_rotor: Option<usize>,
+    /// max |e| over roll and pitch from `time_s` on, deg.
+    pub attitude_peak_after_deg: Option<f64>,
+    /// max |e| over roll and pitch from `time_s` + [`FAULT_SETTLE_S`] on, deg.
+    pub attitude_bound_after_deg: Option<f64>,
+    /// Least and greatest collective thrust of the rotors from `time_s` on,
+    /// as a share of the true m·g (`None` without modelled rotors).
+    pub thrust_range_after_mg: Option<[f64; 2]>,
+    /// max |Ω_z| (true body yaw rate) from `time_s` + [`FAULT_SETTLE_S`] on, deg/s.
+    pub max_yaw_rate_after_deg_s: Option<f64>,
+    /// |Ω_z| at the end of the run, deg/s.
+    pub yaw_rate_end_deg_s: Option<f64>,
 }
 
 /// Online accumulator for [`Metrics`].
@@ -191,6 +234,7 @@ impl MetricsAccumulator {
             near_singularity_steps: self.near_singularity,
             rejected_steps: self.rejected,
             steps: self.n,
+            fault: None,
             wall_time_s,
         }
     }

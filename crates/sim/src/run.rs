@@ -57,89 +57,11 @@ use std::time::Instant;
 
 mod divergence;
 mod fault_steps;
+mod sample;
 
 use divergence::DivergenceLimits;
 use fault_steps::FaultSteps;
-
-/// One recorded controller sample (one row of `timeseries.csv`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time, s.
-    pub t_s: f64,
-    /// True attitude η (eq. 1), deg.
-    pub eta_deg: [f64; 3],
-    /// Reference r, deg.
-    pub ref_deg: [f64; 3],
-    /// True tracking error η − r, deg.
-    pub err_deg: [f64; 3],
-    /// u = u_LQR + u_dist (eq. 18), rad²/s².
-    pub u: [f64; 3],
-    /// Δ̂ = −u_dist (eq. 30), rad²/s².
-    pub delta_hat: [f64; 3],
-    /// True total disturbance Δ (eq. 26), rad²/s².
-    pub delta: [f64; 3],
-    /// External disturbance w(t) (rad²/s² for `input`, N·m for `torque`).
-    pub w: [f64; 3],
-    /// Rotor speeds, rad/s (zero unless rotors are modelled).
-    pub rotor_speed_rad_s: [f64; 6],
-}
-
-/// Names of the leading columns of `timeseries.csv`, in order.
-pub const TIMESERIES_COLUMNS: [&str; 22] = [
-    "t_s",
-    "phi_deg",
-    "theta_deg",
-    "psi_deg",
-    "ref_phi_deg",
-    "ref_theta_deg",
-    "ref_psi_deg",
-    "err_phi_deg",
-    "err_theta_deg",
-    "err_psi_deg",
-    "u_phi",
-    "u_theta",
-    "u_psi",
-    "dhat_phi",
-    "dhat_theta",
-    "dhat_psi",
-    "delta_phi",
-    "delta_theta",
-    "delta_psi",
-    "w_phi",
-    "w_theta",
-    "w_psi",
-];
-
-/// Names of the rotor-speed columns that follow when rotors are modelled.
-pub const ROTOR_COLUMNS: [&str; 6] = [
-    "omega1_rad_s",
-    "omega2_rad_s",
-    "omega3_rad_s",
-    "omega4_rad_s",
-    "omega5_rad_s",
-    "omega6_rad_s",
-];
-
-impl Sample {
-    /// The 22 leading values, in the order of [`TIMESERIES_COLUMNS`].
-    pub fn leading_values(&self) -> [f64; 22] {
-        let mut v = [0.0; 22];
-        v[0] = self.t_s;
-        let groups = [
-            &self.eta_deg,
-            &self.ref_deg,
-            &self.err_deg,
-            &self.u,
-            &self.delta_hat,
-            &self.delta,
-            &self.w,
-        ];
-        for (g, values) in groups.iter().enumerate() {
-            v[1 + 3 * g..4 + 3 * g].copy_from_slice(&values[..]);
-        }
-        v
-    }
-}
+pub use sample::{RotorSpeeds, Sample, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
 
 /// Why a [`SampleSink`] could not take a sample: the sink's own error, kept as the
 /// source (Display says only that the sink failed).
@@ -373,10 +295,21 @@ impl Simulation {
         self.world.v_true
     }
 
-    /// Whether rotor speeds are modelled (the time series then has
-    /// [`ROTOR_COLUMNS`]).
+    /// Whether rotor speeds are modelled (the time series then has the first
+    /// [`Simulation::rotor_count`] of [`ROTOR_COLUMNS`]).
     pub fn rotors_modelled(&self) -> bool {
         !matches!(self.bank, Bank::None)
+    }
+
+    /// The number of modelled rotors, whose speeds each [`Sample`] records
+    /// (0 with ideal actuation).
+    pub fn rotor_count(&self) -> usize {
+        match self.bank {
+            Bank::None => 0,
+            Bank::Four(_) => 4,
+            Bank::Six(_) => 6,
+            Bank::Eight(_) => 8,
+        }
     }
 
     /// Runs the scenario, keeping every `output_every`-th sample in memory if
@@ -484,6 +417,24 @@ impl World {
         }
     }
 
+    /// The collective thrust of rotor speeds squared `omega_sq`, N: the true
+    /// airframe's thrust along −z, or b·Σω² of the true vehicle (eq. 7).
+    fn thrust_n(&self, omega_sq: &[f64]) -> f64 {
+        match &self.airframe_e {
+            Some(e) => -omega_sq
+                .iter()
+                .enumerate()
+                .map(|(i, w)| e[(5, i)] * w)
+                .sum::<f64>(),
+            None => self.truth.thrust_coeff_n_s2 * omega_sq.iter().sum::<f64>(),
+        }
+    }
+
+    /// m·g of the true vehicle, N.
+    fn weight_n(&self) -> f64 {
+        self.truth.mass_kg * self.truth.gravity_m_s2
+    }
+
     /// The closed loop with `controller`, the flight code in precision `T`.
     fn run<T: Real, const N: usize, S: SampleSink>(
         &mut self,
@@ -560,6 +511,13 @@ impl World {
                 faults.apply_to_bank(t_k, bank);
                 bank.command(&cmd.omega_sq.map(T::to_f64));
             }
+            if faults.watched() {
+                let thrust_mg = bank
+                    .as_deref()
+                    .map(|b| self.thrust_n(&b.omega_sq_rad2_s2()) / self.weight_n());
+                let err_deg = wrap_angles(eta - out.r_rad).map(f64::to_degrees);
+                faults.note(t_k, cmd.flags.failed_rotors, &err_deg, omega[2], thrust_mg);
+            }
             // The torque depends on time only over [t_k, t_k + h]: it is
             // evaluated once per stage time and shared by neighbouring substeps.
             self.fill_torques_b_nm(
@@ -599,10 +557,9 @@ impl World {
                     delta_hat: out.delta_hat.into(),
                     delta: delta.into(),
                     w: w_stages[0].into(),
-                    rotor_speed_rad_s: bank
-                        .as_deref()
-                        .map(|b| first_six(&b.speed_rad_s()))
-                        .unwrap_or([0.0; 6]),
+                    rotor_speed_rad_s: bank.as_deref().map_or(RotorSpeeds::NONE, |b| {
+                        RotorSpeeds::from_slice(&b.speed_rad_s())
+                    }),
                 };
                 sink.record(&sample)
                     .map_err(|source| SimError::Recording { t_s: t_k, source })?;
@@ -628,7 +585,8 @@ impl World {
             acc.add(&sample);
         }
         progress(1.0);
-        let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
+        let mut metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
+        metrics.fault = faults.metrics(steps as f64 * h);
         Ok(RunSummary {
             metrics,
             rotors_modelled: bank.is_some(),
@@ -714,16 +672,6 @@ impl CommandView {
             r_ddot_rad_s2: f(&cmd.reference.r_ddot_rad_s2),
         }
     }
-}
-
-/// The speeds of rotors 1 to 6 (the time series' columns; zero beyond N).
-#[inline]
-fn first_six<const N: usize>(speeds: &[f64; N]) -> [f64; 6] {
-    let mut out = [0.0; 6];
-    for (o, s) in out.iter_mut().zip(speeds) {
-        *o = *s;
-    }
-    out
 }
 
 /// Wraps each angle to (−π, π].

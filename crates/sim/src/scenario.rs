@@ -442,9 +442,9 @@ pub enum ObserverStartName {
 /// `pid_bandwidth_rad_s` (triple closed-loop pole of the PID baseline,
 /// default 4, 4, 2), `integral_limit_rad_s` (anti-windup bound on |x3|,
 /// default 1000, i.e. none), `observer_start` (`"bumpless"` | `"zero"`),
-/// `pitch_guard_deg` (default 80), `fault_handling` (`"none"` | `"known"`,
-/// default none: whether the flight code is told of the `[[fault]]`s,
-/// [`FaultHandling`]).
+/// `pitch_guard_deg` (default 80), `fault_handling` (`"none"` | `"known"` |
+/// `"observer"`, default none: whether the flight code is told of the
+/// `[[fault]]`s or detects them itself, [`FaultHandling`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSection {

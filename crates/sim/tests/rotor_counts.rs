@@ -60,8 +60,8 @@ fn the_quad_x_250_holds_its_hover() {
             i + 1
         );
     }
-    // No rotors 5 and 6: their columns stay zero.
-    assert_eq!(last.rotor_speed_rad_s[4..], [0.0, 0.0]);
+    // Exactly four speeds recorded.
+    assert_eq!(last.rotor_speed_rad_s.len(), 4);
 }
 
 #[test]
@@ -88,6 +88,19 @@ fn an_octa_x_holds_its_hover_and_settles_a_step() {
     assert!(samples[0].err_deg[1] > 0.99);
     let worst = worst_error_after(&samples, 5.0);
     assert!(worst < 0.05, "{worst} deg after 5 s");
+    // All eight speeds recorded, each near the hover share m·g/(8·b).
+    let s = octa("");
+    let v = &s.vehicle;
+    let hover = (v.mass_kg * v.gravity_m_s2 / (8.0 * v.thrust_coeff_n_s2)).sqrt();
+    let last = samples.last().unwrap();
+    assert_eq!(last.rotor_speed_rad_s.len(), 8);
+    for (i, w) in last.rotor_speed_rad_s.iter().enumerate() {
+        assert!(
+            (w - hover).abs() < 0.02 * hover,
+            "rotor {}: {w} vs {hover}",
+            i + 1
+        );
+    }
     let step = run(&octa(
         "[reference]\nkind = \"hover\"\nattitude_deg = [10.0, -5.0, 20.0]\n",
     ));

@@ -348,7 +348,7 @@ mod tests {
                     delta_hat: [2.0 * w + noise, 2.0 * w, 0.0],
                     delta: [0.0; 3],
                     w: [w; 3],
-                    rotor_speed_rad_s: [0.0; 6],
+                    rotor_speed_rad_s: [0.0; 6].into(),
                 }
             })
             .collect();
@@ -373,7 +373,7 @@ mod tests {
                 delta_hat: [(3.1 * t).sin() * 7.0, (t * 0.37).cos(), 1e-3 * t],
                 delta: [0.0; 3],
                 w: [(2.9 * t).sin(), -0.5, (t * 11.0).sin() * 1e4],
-                rotor_speed_rad_s: [0.0; 6],
+                rotor_speed_rad_s: [0.0; 6].into(),
             }
         };
         let cases = [

@@ -190,7 +190,7 @@ pub fn run_job(
     let mut vs_w = has_external_disturbance(&job.scenario)
         .then(|| VsWAccumulator::new(w_scale(&job.scenario, &v_true)));
     let csv_path = run_dir.join("timeseries.csv");
-    let mut recorder = RunRecorder::create(&csv_path, rotors_modelled)?.with_observer(|s| {
+    let mut recorder = RunRecorder::create(&csv_path, sim.rotor_count())?.with_observer(|s| {
         if let Some(acc) = vs_w.as_mut() {
             acc.add(s);
         }

@@ -61,13 +61,11 @@ pub enum RunFilesError {
     Figure(#[from] WriteFigureError),
 }
 
-/// The header of `timeseries.csv`: [`TIMESERIES_COLUMNS`], then
-/// [`ROTOR_COLUMNS`] when rotors are modelled.
-pub fn timeseries_header(rotors_modelled: bool) -> Vec<&'static str> {
+/// The header of `timeseries.csv`: [`TIMESERIES_COLUMNS`], then the first
+/// `rotors` of [`ROTOR_COLUMNS`] (one per modelled rotor; 0: none).
+pub fn timeseries_header(rotors: usize) -> Vec<&'static str> {
     let mut header = TIMESERIES_COLUMNS.to_vec();
-    if rotors_modelled {
-        header.extend(ROTOR_COLUMNS);
-    }
+    header.extend(&ROTOR_COLUMNS[..rotors.min(ROTOR_COLUMNS.len())]);
     header
 }
 
@@ -75,28 +73,25 @@ pub fn timeseries_header(rotors_modelled: bool) -> Vec<&'static str> {
 struct CsvRows<W: Write> {
     writer: csv::Writer<W>,
     fields: Vec<String>,
-    rotors_modelled: bool,
+    rotors: usize,
 }
 
 impl<W: Write> CsvRows<W> {
     /// A writer that has written the header.
-    fn new(out: W, rotors_modelled: bool) -> csv::Result<Self> {
-        let header = timeseries_header(rotors_modelled);
+    fn new(out: W, rotors: usize) -> csv::Result<Self> {
+        let header = timeseries_header(rotors);
         let mut writer = csv::Writer::from_writer(out);
         writer.write_record(&header)?;
         Ok(CsvRows {
             writer,
             fields: vec![String::new(); header.len()],
-            rotors_modelled,
+            rotors,
         })
     }
 
     fn row(&mut self, sample: &Sample) -> csv::Result<()> {
-        let rotors: &[f64] = if self.rotors_modelled {
-            &sample.rotor_speed_rad_s
-        } else {
-            &[]
-        };
+        let speeds = &sample.rotor_speed_rad_s;
+        let rotors = &speeds[..self.rotors.min(speeds.len())];
         for (field, value) in self
             .fields
             .iter_mut()
@@ -113,8 +108,8 @@ impl<W: Write> CsvRows<W> {
 /// The samples as CSV text with [`timeseries_header`], one row per sample
 /// (what [`RunRecorder`] writes to the file, for tests).
 #[cfg(test)]
-pub fn timeseries_csv(samples: &[Sample], rotors_modelled: bool) -> csv::Result<Vec<u8>> {
-    let mut rows = CsvRows::new(Vec::new(), rotors_modelled)?;
+pub fn timeseries_csv(samples: &[Sample], rotors: usize) -> csv::Result<Vec<u8>> {
+    let mut rows = CsvRows::new(Vec::new(), rotors)?;
     for sample in samples {
         rows.row(sample)?;
     }
@@ -137,18 +132,20 @@ pub struct RunRecorder<'a> {
 type Observer<'a> = Box<dyn FnMut(&Sample) + 'a>;
 
 impl<'a> RunRecorder<'a> {
-    /// Creates `path` (which must not exist) and writes the header.
-    pub fn create(path: &Path, rotors_modelled: bool) -> Result<Self, RunFilesError> {
+    /// Creates `path` (which must not exist) and writes the header, with the
+    /// speeds of `rotors` rotors (0: none modelled).
+    pub fn create(path: &Path, rotors: usize) -> Result<Self, RunFilesError> {
         let file = File::create_new(path).map_err(|source| RunFilesError::Create {
             path: path.to_owned(),
             source,
         })?;
-        let rows = CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors_modelled).map_err(
-            |source| RunFilesError::Csv {
-                path: path.to_owned(),
-                source,
-            },
-        )?;
+        let rows =
+            CsvRows::new(BufWriter::with_capacity(1 << 16, file), rotors).map_err(|source| {
+                RunFilesError::Csv {
+                    path: path.to_owned(),
+                    source,
+                }
+            })?;
         Ok(RunRecorder {
             path: path.to_path_buf(),
             rows,
@@ -233,7 +230,10 @@ pub fn write_run_files(
                 .as_bytes(),
         )?,
     ];
-    for (stem, figure) in run_figures(figures, rotors_modelled, title, scenario) {
+    for (stem, mut figure) in run_figures(figures, rotors_modelled, title, scenario) {
+        if let Some(fault) = &metrics.fault {
+            crate::run_figures::mark_fault(&mut figure, fault);
+        }
         written.extend(write_figure(&figure, &dir.join(stem))?);
     }
     Ok(written)
@@ -253,26 +253,26 @@ mod tests {
             delta_hat: [0.0; 3],
             delta: [0.0; 3],
             w: [0.0; 3],
-            rotor_speed_rad_s: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            rotor_speed_rad_s: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0].into(),
         }
     }
 
     #[test]
     fn csv_has_the_header_and_round_trips_every_value() {
         let samples = [sample(0.0), sample(0.001)];
-        for rotors in [false, true] {
+        for rotors in [0, 6] {
             let text = String::from_utf8(timeseries_csv(&samples, rotors).unwrap()).unwrap();
             let mut lines = text.lines();
             let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-            assert_eq!(header.len(), if rotors { 28 } else { 22 });
+            assert_eq!(header.len(), 22 + rotors);
             assert_eq!(header[..22], TIMESERIES_COLUMNS);
             let rows: Vec<Vec<f64>> = lines
                 .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
                 .collect();
             assert_eq!(rows.len(), 2);
             assert_eq!(rows[1][..22], samples[1].leading_values());
-            if rotors {
-                assert_eq!(rows[0][22..], samples[0].rotor_speed_rad_s);
+            if rotors > 0 {
+                assert_eq!(rows[0][22..], samples[0].rotor_speed_rad_s[..]);
             }
         }
     }
@@ -281,7 +281,7 @@ mod tests {
     fn the_recorder_streams_the_same_bytes_and_keeps_the_figures_samples() {
         let dir = tempfile::tempdir().unwrap();
         let samples: Vec<Sample> = (0..5000).map(|k| sample(f64::from(k) * 1e-3)).collect();
-        for rotors in [false, true] {
+        for rotors in [0, 6] {
             let path = dir.path().join(format!("ts-{rotors}.csv"));
             let mut seen = 0;
             let mut recorder = RunRecorder::create(&path, rotors)

@@ -52,7 +52,7 @@ pub fn simulate_into(
     on_progress: &dyn Fn(f64),
 ) -> Result<SimulatedRun, SimulateError> {
     let rotors_modelled = sim.rotors_modelled();
-    let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), rotors_modelled)?;
+    let mut recorder = RunRecorder::create(&dir.join("timeseries.csv"), sim.rotor_count())?;
     let summary = match sim.run_with(&mut recorder, on_progress) {
         Ok(summary) => summary,
         Err(SimError::Recording { source, .. }) => return Err(SimulateError::Recording(source)),

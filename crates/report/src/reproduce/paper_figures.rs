@@ -237,7 +237,7 @@ mod tests {
                 delta_hat: [0.0; 3],
                 delta: [0.0; 3],
                 w: [0.0; 3],
-                rotor_speed_rad_s: [0.0; 6],
+                rotor_speed_rad_s: [0.0; 6].into(),
             })
             .collect();
         let scenario = hexadob_study::presets::find("paper-case1-hover")
