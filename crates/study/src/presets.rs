@@ -70,6 +70,8 @@ pub const PRESETS: &[Preset] = presets![
     "hexa-x-550",
     "quad-x-250",
     "hexa-x-rotor-out-known",
+    "paper-hexa-rotor-out",
+    "octa-x-rotor-out",
 ];
 
 impl Preset {
