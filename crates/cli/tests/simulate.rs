@@ -221,7 +221,7 @@ initial_attitude_deg = [2.0, 0.0, 0.0]
     let r = tmp.path().join("r");
     let (header, rows) = read_csv(&r.join("timeseries.csv"));
     let mut want: Vec<&str> = TIMESERIES_COLUMNS.to_vec();
-    want.extend(ROTOR_COLUMNS);
+    want.extend(&ROTOR_COLUMNS[..6]);
     assert_eq!(header, want);
     assert_eq!(metrics(&r)["steps"].as_u64(), Some(500));
     assert_eq!(rows.len(), 500 / 5);
