@@ -26,6 +26,9 @@
 //! controller rejects more than [`crate::metrics::MAX_REJECTED_FRACTION`] of
 //! its samples (holding its last command instead of using them).
 //!
+//! The faults are stepped in `run/fault_steps.rs` and the divergence checks
+//! live in `run/divergence.rs`.
+//!
 //! ## Recording
 //!
 //! Every `output_every`-th sample goes to a [`SampleSink`] as the loop makes
@@ -39,7 +42,7 @@ use crate::controllers::{ControllerDesign, FlightController};
 use crate::disturbance::{Disturbance, Entry, TimeSeries};
 use crate::error::SimError;
 use crate::euler_tracking::EulerTracker;
-use crate::faults::{FaultHandling, FaultSpec};
+use crate::faults::FaultSpec;
 use crate::metrics::{MetricSample, Metrics, MetricsAccumulator};
 use crate::plant::{euler_accelerations_at, AttitudeState, Plant};
 use crate::rotors::RotorBank;
@@ -48,90 +51,17 @@ use crate::sensors::Sensors;
 use crate::vehicle::VehicleParams;
 use hexadob_control::attitude::EulerAngles;
 use hexadob_control::{Attitude, AttitudeController, Command, Measurement, Real, Reference};
-use hexadob_design::error::Num;
 use nalgebra::{Matrix6xX, UnitQuaternion, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// One recorded controller sample (one row of `timeseries.csv`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time, s.
-    pub t_s: f64,
-    /// True attitude η (eq. 1), deg.
-    pub eta_deg: [f64; 3],
-    /// Reference r, deg.
-    pub ref_deg: [f64; 3],
-    /// True tracking error η − r, deg.
-    pub err_deg: [f64; 3],
-    /// u = u_LQR + u_dist (eq. 18), rad²/s².
-    pub u: [f64; 3],
-    /// Δ̂ = −u_dist (eq. 30), rad²/s².
-    pub delta_hat: [f64; 3],
-    /// True total disturbance Δ (eq. 26), rad²/s².
-    pub delta: [f64; 3],
-    /// External disturbance w(t) (rad²/s² for `input`, N·m for `torque`).
-    pub w: [f64; 3],
-    /// Rotor speeds, rad/s (zero unless rotors are modelled).
-    pub rotor_speed_rad_s: [f64; 6],
-}
+mod divergence;
+mod fault_steps;
+mod sample;
 
-/// Names of the leading columns of `timeseries.csv`, in order.
-pub const TIMESERIES_COLUMNS: [&str; 22] = [
-    "t_s",
-    "phi_deg",
-    "theta_deg",
-    "psi_deg",
-    "ref_phi_deg",
-    "ref_theta_deg",
-    "ref_psi_deg",
-    "err_phi_deg",
-    "err_theta_deg",
-    "err_psi_deg",
-    "u_phi",
-    "u_theta",
-    "u_psi",
-    "dhat_phi",
-    "dhat_theta",
-    "dhat_psi",
-    "delta_phi",
-    "delta_theta",
-    "delta_psi",
-    "w_phi",
-    "w_theta",
-    "w_psi",
-];
-
-/// Names of the rotor-speed columns that follow when rotors are modelled.
-pub const ROTOR_COLUMNS: [&str; 6] = [
-    "omega1_rad_s",
-    "omega2_rad_s",
-    "omega3_rad_s",
-    "omega4_rad_s",
-    "omega5_rad_s",
-    "omega6_rad_s",
-];
-
-impl Sample {
-    /// The 22 leading values, in the order of [`TIMESERIES_COLUMNS`].
-    pub fn leading_values(&self) -> [f64; 22] {
-        let mut v = [0.0; 22];
-        v[0] = self.t_s;
-        let groups = [
-            &self.eta_deg,
-            &self.ref_deg,
-            &self.err_deg,
-            &self.u,
-            &self.delta_hat,
-            &self.delta,
-            &self.w,
-        ];
-        for (g, values) in groups.iter().enumerate() {
-            v[1 + 3 * g..4 + 3 * g].copy_from_slice(&values[..]);
-        }
-        v
-    }
-}
+use divergence::DivergenceLimits;
+use fault_steps::FaultSteps;
+pub use sample::{RotorSpeeds, Sample, ROTOR_COLUMNS, TIMESERIES_COLUMNS};
 
 /// Why a [`SampleSink`] could not take a sample: the sink's own error, kept as the
 /// source (Display says only that the sink failed).
@@ -365,10 +295,21 @@ impl Simulation {
         self.world.v_true
     }
 
-    /// Whether rotor speeds are modelled (the time series then has
-    /// [`ROTOR_COLUMNS`]).
+    /// Whether rotor speeds are modelled (the time series then has the first
+    /// [`Simulation::rotor_count`] of [`ROTOR_COLUMNS`]).
     pub fn rotors_modelled(&self) -> bool {
         !matches!(self.bank, Bank::None)
+    }
+
+    /// The number of modelled rotors, whose speeds each [`Sample`] records
+    /// (0 with ideal actuation).
+    pub fn rotor_count(&self) -> usize {
+        match self.bank {
+            Bank::None => 0,
+            Bank::Four(_) => 4,
+            Bank::Six(_) => 6,
+            Bank::Eight(_) => 8,
+        }
     }
 
     /// Runs the scenario, keeping every `output_every`-th sample in memory if
@@ -476,6 +417,24 @@ impl World {
         }
     }
 
+    /// The collective thrust of rotor speeds squared `omega_sq`, N: the true
+    /// airframe's thrust along −z, or b·Σω² of the true vehicle (eq. 7).
+    fn thrust_n(&self, omega_sq: &[f64]) -> f64 {
+        match &self.airframe_e {
+            Some(e) => -omega_sq
+                .iter()
+                .enumerate()
+                .map(|(i, w)| e[(5, i)] * w)
+                .sum::<f64>(),
+            None => self.truth.thrust_coeff_n_s2 * omega_sq.iter().sum::<f64>(),
+        }
+    }
+
+    /// m·g of the true vehicle, N.
+    fn weight_n(&self) -> f64 {
+        self.truth.mass_kg * self.truth.gravity_m_s2
+    }
+
     /// The closed loop with `controller`, the flight code in precision `T`.
     fn run<T: Real, const N: usize, S: SampleSink>(
         &mut self,
@@ -491,8 +450,10 @@ impl World {
         let substeps = sim.plant_steps_per_control;
         let hp = h / f64::from(substeps);
         let output_every = u64::from(sim.output_every);
-        let max_pitch_rad = sim.max_abs_pitch_deg.to_radians();
-        let max_rate_rad_s = controller.settings().envelope.max_abs_rate_rad_s.to_f64();
+        let limits = DivergenceLimits {
+            max_pitch_rad: sim.max_abs_pitch_deg.to_radians(),
+            max_rate_rad_s: controller.settings().envelope.max_abs_rate_rad_s.to_f64(),
+        };
         let mut acc = MetricsAccumulator::new(sim.settle_time_s());
         let mut recorded = 0u64;
         let mut rejections = Rejections::new(steps);
@@ -512,9 +473,7 @@ impl World {
 
         // The metrics of step k are added during step k + 1 (see below).
         let mut pending: Option<MetricSample> = None;
-        let mut next_fault = 0;
-        let known_faults = self.scenario.controller.fault_handling == FaultHandling::Known;
-        let (mut next_told, mut told) = (0, 0u16);
+        let mut faults = FaultSteps::new(&self.faults, self.scenario.controller.fault_handling);
 
         for k in 0..steps {
             let t_k = k as f64 * h;
@@ -534,14 +493,7 @@ impl World {
                 let (eta_meas, omega_meas) = self.sensors.measure(&eta, &omega);
                 (EulerAngles::from_angles(&eta_meas), omega_meas)
             };
-            if known_faults {
-                // The oracle: the controller learns of each fault at its step.
-                while let Some(f) = self.faults.get(next_told).filter(|f| f.time_s <= t_k) {
-                    told |= 1 << (f.rotor - 1);
-                    controller.set_failed_rotors(told);
-                    next_told += 1;
-                }
-            }
+            faults.tell_controller(t_k, controller);
             let cmd = controller.step(
                 &Measurement {
                     attitude: Attitude::Resolved(euler_in_precision(&measured)),
@@ -556,11 +508,15 @@ impl World {
                 rejections.add(k, t_k, &cmd.flags)?;
             }
             if let Some(bank) = bank.as_deref_mut() {
-                while let Some(f) = self.faults.get(next_fault).filter(|f| f.time_s <= t_k) {
-                    bank.fail(f.rotor - 1, f.effect());
-                    next_fault += 1;
-                }
+                faults.apply_to_bank(t_k, bank);
                 bank.command(&cmd.omega_sq.map(T::to_f64));
+            }
+            if faults.watched() {
+                let thrust_mg = bank
+                    .as_deref()
+                    .map(|b| self.thrust_n(&b.omega_sq_rad2_s2()) / self.weight_n());
+                let err_deg = wrap_angles(eta - out.r_rad).map(f64::to_degrees);
+                faults.note(t_k, cmd.flags.failed_rotors, &err_deg, omega[2], thrust_mg);
             }
             // The torque depends on time only over [t_k, t_k + h]: it is
             // evaluated once per stage time and shared by neighbouring substeps.
@@ -601,10 +557,9 @@ impl World {
                     delta_hat: out.delta_hat.into(),
                     delta: delta.into(),
                     w: w_stages[0].into(),
-                    rotor_speed_rad_s: bank
-                        .as_deref()
-                        .map(|b| first_six(&b.speed_rad_s()))
-                        .unwrap_or([0.0; 6]),
+                    rotor_speed_rad_s: bank.as_deref().map_or(RotorSpeeds::NONE, |b| {
+                        RotorSpeeds::from_slice(&b.speed_rad_s())
+                    }),
                 };
                 sink.record(&sample)
                     .map_err(|source| SimError::Recording { t_s: t_k, source })?;
@@ -621,7 +576,7 @@ impl World {
                 bank.advance(h);
             }
             attitude = *tracker.update(&self.plant.state.q_ib);
-            self.check_divergence(t_k + h, &attitude.eta_rad, max_pitch_rad, max_rate_rad_s)?;
+            limits.check(&self.plant.state, t_k + h, &attitude.eta_rad)?;
             if k % report_every == 0 {
                 progress(k as f64 / steps as f64);
             }
@@ -630,81 +585,13 @@ impl World {
             acc.add(&sample);
         }
         progress(1.0);
-        let metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
+        let mut metrics = acc.finish(&self.scenario.name, started.elapsed().as_secs_f64());
+        metrics.fault = faults.metrics(steps as f64 * h);
         Ok(RunSummary {
             metrics,
             rotors_modelled: bank.is_some(),
             recorded,
         })
-    }
-
-    #[inline]
-    fn check_divergence(
-        &self,
-        t_s: f64,
-        eta: &Vector3<f64>,
-        max_pitch_rad: f64,
-        max_rate_rad_s: f64,
-    ) -> Result<(), SimError> {
-        let s = &self.plant.state;
-        let (q, w) = (&s.q_ib.coords, &s.omega_b_rad_s);
-        // Fast path: the quaternion is finite (its sum is, unless a component is not),
-        // every rate is within the envelope (false for NaN) and the pitch is in range.
-        let q_sum = q[0] + q[1] + q[2] + q[3];
-        if q_sum.is_finite()
-            && w[0].abs() <= max_rate_rad_s
-            && w[1].abs() <= max_rate_rad_s
-            && w[2].abs() <= max_rate_rad_s
-            && eta[1].abs() < max_pitch_rad
-        {
-            return Ok(());
-        }
-        self.divergence(t_s, eta, max_pitch_rad, max_rate_rad_s)
-    }
-
-    /// Why the state failed the fast test of [`World::check_divergence`], if it diverged.
-    #[cold]
-    fn divergence(
-        &self,
-        t_s: f64,
-        eta: &Vector3<f64>,
-        max_pitch_rad: f64,
-        max_rate_rad_s: f64,
-    ) -> Result<(), SimError> {
-        let s = &self.plant.state;
-        let finite = s.q_ib.coords.iter().all(|x| x.is_finite())
-            && s.omega_b_rad_s.iter().all(|x| x.is_finite());
-        if !finite {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: "the vehicle state became non-finite (NaN or infinite): the closed loop is unstable".into(),
-            });
-        }
-        let theta = eta[1];
-        if theta.abs() >= max_pitch_rad {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: format!(
-                    "pitch reached {:.2} deg, beyond max_abs_pitch_deg = {:.2}: the Euler-angle \
-                     error model is singular at 90 deg (Assumption 2, Remark 5)",
-                    theta.to_degrees(),
-                    max_pitch_rad.to_degrees()
-                ),
-            });
-        }
-        let rate = s.omega_b_rad_s.amax();
-        if rate > max_rate_rad_s {
-            return Err(SimError::Diverged {
-                t_s,
-                reason: format!(
-                    "body rate reached {} rad/s, beyond the {} rad/s of the flight code's input \
-                     envelope (it holds its last command from there): the closed loop is lost",
-                    Num(rate),
-                    Num(max_rate_rad_s)
-                ),
-            });
-        }
-        Ok(())
     }
 }
 
@@ -785,16 +672,6 @@ impl CommandView {
             r_ddot_rad_s2: f(&cmd.reference.r_ddot_rad_s2),
         }
     }
-}
-
-/// The speeds of rotors 1 to 6 (the time series' columns; zero beyond N).
-#[inline]
-fn first_six<const N: usize>(speeds: &[f64; N]) -> [f64; 6] {
-    let mut out = [0.0; 6];
-    for (o, s) in out.iter_mut().zip(speeds) {
-        *o = *s;
-    }
-    out
 }
 
 /// Wraps each angle to (−π, π].
