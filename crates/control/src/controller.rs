@@ -49,6 +49,7 @@
 //! and the observer's q1 by a clamp; settings for which any of these would
 //! overflow are refused when the controller is built.
 
+use crate::allocation::AllocationMethod;
 use crate::attitude::{Attitude, EulerAngles};
 use crate::bounds::StepLimits;
 use crate::envelope::{clamp_abs, Envelope, InputEnvelope};
@@ -110,6 +111,9 @@ pub struct ControllerSettings<T: Real, const N: usize = ROTORS> {
     /// ([`Mixer::from_effectiveness`]; the geometry in `mixer` is then not
     /// used, only its limits). Default `None`: M of the geometry.
     pub mixer_effectiveness: Option<SMatrix<T, 4, N>>,
+    /// The mixer's allocation algorithm ([`crate::allocation`]). Default
+    /// [`AllocationMethod::PseudoInverse`].
+    pub allocation: AllocationMethod<T>,
     /// The samples the controller accepts: its design rate and the ranges of
     /// h, angles and rates ([`crate::envelope`]). Default
     /// [`InputEnvelope::at_rate_hz`]`(1000)`.
@@ -144,6 +148,7 @@ impl<T: Real> ControllerSettings<T, ROTORS> {
             prefilter_time_constant_s: Some(Vector3::repeat(T::one())),
             mixer: None,
             mixer_effectiveness: None,
+            allocation: AllocationMethod::PseudoInverse,
             envelope: InputEnvelope::at_rate_hz(T::lit(1000.0)),
             max_abs_u: Vector3::repeat(T::lit(1e12)),
         }
@@ -173,6 +178,7 @@ impl<T: Real> ControllerSettings<T, ROTORS> {
                 limits,
             )),
             mixer_effectiveness: Some(effectiveness),
+            allocation: self.allocation,
             envelope: self.envelope,
             max_abs_u: self.max_abs_u,
         }
@@ -203,6 +209,10 @@ impl<T: Real, const N: usize> ControllerSettings<T, N> {
             (Some((_, limits)), Some(m)) => Some(Mixer::from_effectiveness(*m, *limits)?),
             (Some((geometry, limits)), None) => Some(Mixer::new(geometry, *limits)?),
             (None, _) => None,
+        };
+        let mixer = match mixer {
+            Some(mut m) => m.set_allocation(self.allocation).map(|()| m).map(Some)?,
+            None => None,
         };
         let limits = crate::bounds::build(self, mixer.as_ref())?;
         observer.set_limits(limits.delta_max, limits.q1_max);

@@ -43,6 +43,9 @@
 //!   exactly.
 //! - [`mixer`]: airframe geometry → effectiveness matrix (eqs. 8–10),
 //!   minimum-norm allocation with thrust-first desaturation.
+//! - [`allocation`]: the choice of allocation method; [`desaturation`]
+//!   (PX4's sequential desaturation) and [`wls`] (active-set weighted least
+//!   squares) are the alternatives to the mixer's pseudo-inverse.
 //! - [`pid`]: a per-axis PID on the same error signals, the classic baseline.
 //! - [`envelope`]: the input envelope (design rate, accepted ranges of h,
 //!   angles and rates) outside which a sample changes no state.
@@ -89,9 +92,11 @@
 // `!(x > 0)` is used on purpose throughout: unlike `x <= 0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod allocation;
 pub mod attitude;
 pub mod bounds;
 pub mod controller;
+pub mod desaturation;
 pub mod envelope;
 pub mod error;
 pub mod integrators;
@@ -104,7 +109,9 @@ pub mod prefilter;
 pub mod reallocation;
 pub mod rivals;
 pub mod state;
+pub mod wls;
 
+pub use allocation::{AllocationMethod, WlsSettings};
 pub use attitude::Attitude;
 pub use controller::{
     AttitudeController, Command, ControllerSettings, FeedbackLaw, Flags, Measurement,

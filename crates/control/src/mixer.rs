@@ -28,6 +28,8 @@
 //! on its singular values ([`rank_test`]).
 //!
 //! ## Allocation
+//! What follows is the default method, `pseudo-inverse`; the others of
+//! [`crate::allocation`] share its matrices and its handling of failures.
 //! The minimum-norm solution of M·ω² = v is ω² = M⁺·v with M⁺ = Mᵀ(MMᵀ)⁻¹. It
 //! is written as ω² = t + c·n, where t = M⁺·[0; u] carries the torques,
 //! n = M⁺·e_T is the collective direction (1/6 on every rotor for the
@@ -74,6 +76,7 @@
 //! factor that keeps rotor 2 at ω_min, and yaw drifts with the residual
 //! (3·ω_min² in u_ψ for that case). A failed rotor is commanded 0.
 
+use crate::allocation::AllocationMethod;
 use crate::error::SettingsError;
 use crate::reallocation::{collective_direction, reduced_allocation, ReachableAxes};
 use crate::Real;
@@ -300,29 +303,31 @@ pub struct Allocation<T: Real, const N: usize = ROTORS> {
 /// Minimum-norm allocation with torque-priority desaturation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mixer<T: Real, const N: usize = ROTORS> {
-    m: SMatrix<T, 4, N>,
+    pub(crate) m: SMatrix<T, 4, N>,
     /// M⁺ (N×4).
     m_pinv: SMatrix<T, N, 4>,
     limits: MixerLimits<T>,
-    omega_sq_min: T,
-    omega_sq_max: T,
+    pub(crate) omega_sq_min: T,
+    pub(crate) omega_sq_max: T,
     /// Requested collectives are clipped to ±this (2·N·max_i M_0i·ω_max², twice
     /// the most the rotors give) before allocating, so no product in it can overflow.
-    u_t_cap: T,
+    pub(crate) u_t_cap: T,
     /// The largest |u_i| the rotors produce on each axis (see [`Mixer::authority`]).
-    authority: Vector3<T>,
+    pub(crate) authority: Vector3<T>,
     /// Bit i: rotor i+1 has failed ([`Mixer::set_failed_rotors`]); 0 when intact.
-    failed: u16,
+    pub(crate) failed: u16,
     /// The pseudo-inverse used for the torques: M⁺, or that of M_r over its
     /// reachable axes after a failure.
-    torque_pinv: SMatrix<T, N, 4>,
+    pub(crate) torque_pinv: SMatrix<T, N, 4>,
     /// The collective direction n: M⁺·e_T, or the one of the module
     /// documentation after a failure (0 on failed rotors).
-    collective: [T; N],
+    pub(crate) collective: [T; N],
     /// The torque n carries per unit collective (zero when intact).
-    collective_torque: Vector3<T>,
+    pub(crate) collective_torque: Vector3<T>,
     /// The axes the torques are allocated on.
-    axes: ReachableAxes,
+    pub(crate) axes: ReachableAxes,
+    /// The algorithm of [`Mixer::allocate`] ([`Mixer::set_allocation`]).
+    method: AllocationMethod<T>,
 }
 
 impl<T: Real, const N: usize> Mixer<T, N> {
@@ -465,6 +470,7 @@ impl<T: Real, const N: usize> Mixer<T, N> {
             collective,
             collective_torque: Vector3::zeros(),
             axes: ReachableAxes::All,
+            method: AllocationMethod::PseudoInverse,
         })
     }
 
@@ -520,7 +526,7 @@ impl<T: Real, const N: usize> Mixer<T, N> {
     /// torque, i.e. [`Mixer::allocate`] of (u_T = 0, u = 0): every rotor at
     /// ω_min for a symmetric layout such as eq. 9 (spinning, not stopped).
     pub fn idle(&self) -> Allocation<T, N> {
-        self.allocate(T::zero(), &Vector3::zeros())
+        self.allocate_pseudo_inverse(T::zero(), &Vector3::zeros())
     }
 
     /// The effectiveness matrix M (4×N).
@@ -553,10 +559,35 @@ impl<T: Real, const N: usize> Mixer<T, N> {
         out
     }
 
-    /// Allocates (u_T, u) to the rotors within the limits, torques first.
-    /// Non-finite inputs are treated as zero; a collective beyond ±12·ω_max²
-    /// (twice what six rotors give; 2·N·max_i M_0i·ω_max² with N) as that bound.
+    /// Chooses the algorithm of [`Mixer::allocate`] (validated; the default
+    /// is [`AllocationMethod::PseudoInverse`]). The safe idle stays that of
+    /// the pseudo-inverse whatever the method.
+    pub fn set_allocation(&mut self, method: AllocationMethod<T>) -> Result<(), SettingsError> {
+        method.validate()?;
+        self.method = method;
+        Ok(())
+    }
+
+    /// The algorithm of [`Mixer::allocate`].
+    pub fn allocation(&self) -> &AllocationMethod<T> {
+        &self.method
+    }
+
+    /// Allocates (u_T, u) to the rotors within the limits with the chosen
+    /// [`AllocationMethod`] (see [`crate::allocation`]).
     pub fn allocate(&self, u_t: T, u: &Vector3<T>) -> Allocation<T, N> {
+        match &self.method {
+            AllocationMethod::PseudoInverse => self.allocate_pseudo_inverse(u_t, u),
+            AllocationMethod::SequentialDesaturation => crate::desaturation::allocate(self, u_t, u),
+            AllocationMethod::WeightedLeastSquares(s) => crate::wls::allocate(self, s, u_t, u),
+        }
+    }
+
+    /// The pseudo-inverse allocation within the limits, torques first (the
+    /// module documentation). Non-finite inputs are treated as zero; a
+    /// collective beyond ±12·ω_max² (twice what six rotors give;
+    /// 2·N·max_i M_0i·ω_max² with N) as that bound.
+    pub fn allocate_pseudo_inverse(&self, u_t: T, u: &Vector3<T>) -> Allocation<T, N> {
         let finite = |x: T| if x.is_finite() { x } else { T::zero() };
         let u_t = crate::envelope::clip(finite(u_t), self.u_t_cap);
         let u = u.map(finite);

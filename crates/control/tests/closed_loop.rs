@@ -106,6 +106,7 @@ fn f32_and_f64_controllers_agree() {
         prefilter_time_constant_s: s64.prefilter_time_constant_s.map(|v| v.cast()),
         mixer: None,
         mixer_effectiveness: None,
+        allocation: hexadob_control::AllocationMethod::PseudoInverse,
         envelope: hexadob_control::InputEnvelope::at_rate_hz(1000.0),
         max_abs_u: s64.max_abs_u.cast(),
     };
