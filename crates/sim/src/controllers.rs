@@ -206,6 +206,7 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
             Vector3::from(scenario.reference.prefilter_time_constant_s).map(T::lit),
         ),
         mixer,
+        allocation: c.allocation.method(),
         envelope: InputEnvelope::at_rate_hz(T::lit(c.rate_hz)),
         ..ControllerSettings::hexarotor_default(v, design.k.map(T::lit))
     }

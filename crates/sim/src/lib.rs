@@ -54,6 +54,7 @@
 #![deny(missing_docs)]
 
 pub mod airframe;
+pub mod allocation;
 pub mod controllers;
 pub mod dispersion;
 pub mod distributions;

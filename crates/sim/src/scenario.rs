@@ -25,6 +25,7 @@
 //! writes a complete, editable file back.
 
 use crate::airframe::AirframeSettings;
+use crate::allocation::AllocationName;
 use crate::dispersion::DispersionSpec;
 use crate::disturbance::DisturbanceSettings;
 use crate::error::SimError;
@@ -444,7 +445,9 @@ pub enum ObserverStartName {
 /// default 1000, i.e. none), `observer_start` (`"bumpless"` | `"zero"`),
 /// `pitch_guard_deg` (default 80), `fault_handling` (`"none"` | `"known"`,
 /// default none: whether the flight code is told of the `[[fault]]`s,
-/// [`FaultHandling`]).
+/// [`FaultHandling`]), `allocation` (`"pseudo-inverse"` |
+/// `"sequential-desaturation"` | `"weighted-least-squares"`, default
+/// pseudo-inverse: the mixer's method, [`AllocationName`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSection {
@@ -496,6 +499,9 @@ pub struct ControllerSection {
     /// Whether the flight code is told of rotor faults (default: not).
     #[serde(default, skip_serializing_if = "FaultHandling::is_none")]
     pub fault_handling: FaultHandling,
+    /// The mixer's allocation method (default: the pseudo-inverse).
+    #[serde(default, skip_serializing_if = "AllocationName::is_default")]
+    pub allocation: AllocationName,
 }
 
 /// Table 2: Q = diag(700, 700, 700, 1, 1, 1, 0.002, 0.002, 15).
@@ -544,6 +550,7 @@ impl Default for ControllerSection {
             observer_start: ObserverStartName::Bumpless,
             pitch_guard_deg: default_pitch_guard_deg(),
             fault_handling: FaultHandling::None,
+            allocation: AllocationName::PseudoInverse,
         }
     }
 }
