@@ -107,3 +107,44 @@ fn bad_input_exits_2_naming_the_line_or_the_flag() {
         assert!(stdout(&out).is_empty(), "{args:?}");
     }
 }
+
+#[test]
+fn survivability_tells_the_alternating_hexa_from_the_octo_in_text_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = hexadob(dir.path(), &["airframe", "--survivability", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(doc["origin"], "preset hexa-x-550");
+    assert_eq!(doc["speed_max_rad_s"], 4170.0);
+    let layouts = doc["layouts"].as_array().unwrap();
+    let find = |name: &str| {
+        layouts
+            .iter()
+            .find(|l| l["airframe"] == name)
+            .unwrap_or_else(|| panic!("{name} missing"))
+    };
+    // Hexa-X (PNPNPN): every single failure loses yaw, keeps roll and pitch.
+    let hexa = find("hexa-x");
+    assert!(hexa["intact"]["acai_with_yaw"].as_f64().unwrap() > 0.0);
+    let failures = hexa["single_failures"].as_array().unwrap();
+    assert_eq!(failures.len(), 6);
+    for f in failures {
+        assert!(f["acai_with_yaw"].as_f64().unwrap() <= 0.0, "{f}");
+        assert!(f["acai_without_yaw"].as_f64().unwrap() > 0.0, "{f}");
+    }
+    // Octa-X keeps every axis after any single failure.
+    for f in find("octa-x")["single_failures"].as_array().unwrap() {
+        assert!(f["acai_with_yaw"].as_f64().unwrap() > 0.0, "{f}");
+    }
+    let out = hexadob(dir.path(), &["airframe", "--survivability"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("| hexa-x | "), "{text}");
+    assert!(
+        text.contains("| octa-x | ") && text.contains("| all | all |"),
+        "{text}"
+    );
+    // Neither a file nor the table: refused.
+    let out = hexadob(dir.path(), &["airframe"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}

@@ -49,6 +49,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod acai;
 pub mod balance;
 pub mod care_file;
 mod care_settings;

@@ -1,8 +1,11 @@
 //! What `hexadob airframe` prints of a PX4 geometry ([`Px4Geometry`]): its
 //! effectiveness matrix in PX4's units and the `[airframe]` section to paste
-//! into a scenario (SI with a thrust coefficient), as text or JSON.
+//! into a scenario (SI with a thrust coefficient), as text or JSON; and the
+//! single-failure survivability table of the named layouts
+//! ([`hexadob_sim::survivability`]).
 
 use hexadob_sim::px4_params::{airframe_toml, Px4Format, Px4Geometry};
+use hexadob_sim::survivability::{Authority, Survivability};
 
 /// Why the summary cannot be written.
 #[derive(Debug, thiserror::Error)]
@@ -118,6 +121,90 @@ pub fn json(g: &Px4Geometry, si: Option<f64>) -> Result<String, AirframeSummaryE
         "defaults_used": g.defaults_used,
         "airframe_toml": toml,
         "airframe_toml_note": note,
+    });
+    Ok(serde_json::to_string_pretty(&doc).map_err(AirframeSummaryError::Json)? + "\n")
+}
+
+/// Where the vehicle of a survivability table comes from, for its header.
+pub struct SurvivabilitySource<'a> {
+    /// E.g. "preset hexa-x-550".
+    pub origin: &'a str,
+    /// m·g, N.
+    pub weight_n: f64,
+    /// ω_min, ω_max, rad/s.
+    pub speed_range_rad_s: (f64, f64),
+}
+
+fn fmt_rho(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_owned()
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+fn rotor_list(s: &Survivability, pick: impl Fn(&Authority) -> bool) -> String {
+    let ids: Vec<String> = s
+        .single_failures
+        .iter()
+        .filter(|a| pick(a))
+        .filter_map(|a| a.failed_rotor.map(|r| r.to_string()))
+        .collect();
+    if ids.is_empty() {
+        "none".to_owned()
+    } else if ids.len() == s.single_failures.len() {
+        "all".to_owned()
+    } else {
+        ids.join(", ")
+    }
+}
+
+/// What `hexadob airframe --survivability` prints: per layout, ρ intact and
+/// the single failures after which hover keeps full attitude control (ρ > 0
+/// with yaw) and roll/pitch control (ρ > 0 without yaw), then ρ per failure.
+pub fn survivability_text(src: &SurvivabilitySource, table: &[Survivability]) -> String {
+    let mut s = format!(
+        "Single rotor failures at hover: available control authority index ρ (Du, Quan, Cai 2015),\n\
+         the distance from (m·g, 0, 0, 0) to the boundary of the attainable set (N and N·m; > 0: hover\n\
+         with control of every axis). Vehicle of {}: m·g = {:.3} N, ω in [{}, {}] rad/s.\n\n",
+        src.origin, src.weight_n, src.speed_range_rad_s.0, src.speed_range_rad_s.1
+    );
+    s.push_str("| layout | ρ intact (with yaw / without) | survivable with yaw | survivable without yaw |\n");
+    s.push_str("|---|---|---|---|\n");
+    for t in table {
+        s.push_str(&format!(
+            "| {} | {} / {} | {} | {} |\n",
+            t.airframe,
+            fmt_rho(t.intact.acai_with_yaw),
+            fmt_rho(t.intact.acai_without_yaw),
+            rotor_list(t, Authority::survivable_with_yaw),
+            rotor_list(t, Authority::survivable_without_yaw),
+        ));
+    }
+    s.push_str("\nρ with yaw after rotor i stops (i = 1..N):\n");
+    for t in table {
+        let values: Vec<String> = t
+            .single_failures
+            .iter()
+            .map(|a| fmt_rho(a.acai_with_yaw))
+            .collect();
+        s.push_str(&format!("  {:<10} {}\n", t.airframe, values.join("  ")));
+    }
+    s
+}
+
+/// What `hexadob airframe --survivability --json` prints, with a final newline.
+pub fn survivability_json(
+    src: &SurvivabilitySource,
+    table: &[Survivability],
+) -> Result<String, AirframeSummaryError> {
+    let doc = serde_json::json!({
+        "index": "available control authority index (Du, Quan, Cai 2015) at hover, N and N·m",
+        "origin": src.origin,
+        "weight_n": src.weight_n,
+        "speed_min_rad_s": src.speed_range_rad_s.0,
+        "speed_max_rad_s": src.speed_range_rad_s.1,
+        "layouts": table,
     });
     Ok(serde_json::to_string_pretty(&doc).map_err(AirframeSummaryError::Json)? + "\n")
 }

@@ -76,6 +76,7 @@ pub mod scenario;
 pub mod sensors;
 mod series;
 pub mod stats;
+pub mod survivability;
 pub mod toml_input;
 mod validation;
 pub mod vehicle;
