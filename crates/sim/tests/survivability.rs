@@ -82,14 +82,12 @@ fn pnpnpn_loses_full_control_after_any_single_failure_and_ppnnpn_keeps_it_for_so
             .iter()
             .filter(|a| a.acai_with_yaw > 0.0)
             .count();
-        eprintln!("{w_min}: {:?}", ppnnpn.single_failures);
         assert!(kept > 0 && kept < 6, "{:?}", ppnnpn.single_failures);
     }
     // The named alternating layouts agree (with ω_min = 0 the literature's
     // ρ = 0 exactly: the hover point on the boundary).
     let table = layout_table(&v, 0.0, W_MAX).unwrap();
     for s in &table {
-        eprintln!("{} {:?}", s.airframe, s);
         if ["hexa-x", "hexa-plus", "paper-hexa"].contains(&s.airframe.as_str()) {
             assert!(
                 s.single_failures.iter().all(|a| a.acai_with_yaw == 0.0),
