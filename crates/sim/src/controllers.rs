@@ -203,6 +203,7 @@ fn settings<T: Real>(scenario: &Scenario, design: &ControllerDesign) -> Controll
             Vector3::from(scenario.reference.prefilter_time_constant_s).map(T::lit),
         ),
         mixer,
+        allocation: c.allocation.method(),
         envelope: InputEnvelope::at_rate_hz(T::lit(c.rate_hz)),
         // `"observer"`: the flight code detects and isolates a lost rotor
         // from Δ̂ itself (hexadob_control::fault_detection, its defaults).

@@ -54,6 +54,7 @@
 #![deny(missing_docs)]
 
 pub mod airframe;
+pub mod allocation;
 pub mod controllers;
 pub mod dispersion;
 pub mod distributions;
@@ -75,6 +76,7 @@ pub mod scenario;
 pub mod sensors;
 mod series;
 pub mod stats;
+pub mod survivability;
 pub mod toml_input;
 mod validation;
 pub mod vehicle;
