@@ -677,6 +677,17 @@ impl<T: Real, const N: usize> Mixer<T, N> {
             };
         }
         let (u_t_out, u_out) = self.forward(&omega_sq);
+        if self.failed != 0 {
+            // After a failure the collective carries a torque (its direction
+            // is fitted on the rotors left), so moving it from u_T to c moves
+            // that torque too: an axis is flagged whenever what is delivered
+            // differs from the request beyond rounding.
+            let m_max = self.m.iter().fold(T::zero(), |a, x| a.max(x.abs()));
+            let t_tol = tol * T::lit(N as f64) * m_max;
+            let differs = |a: T, b: T| (a - b).abs() > t_tol;
+            yaw_limited |= differs(u_out[2], u[2]);
+            roll_pitch_limited |= differs(u_out[0], u[0]) || differs(u_out[1], u[1]);
+        }
         Allocation {
             omega_sq,
             u_t: u_t_out,

@@ -75,10 +75,7 @@ fn check<T: Real, const N: usize>(
     prop_assert!(a.u_t.is_finite() && a.u.iter().all(|x| x.is_finite()));
     // The flags tell the truth: an unflagged axis was delivered as requested
     // (to rounding: 1e-3 of the rotor range in f32, 1e-9 in f64).
-    // (The pseudo-inverse path flags by its own logic, which after a failure
-    // does not see the torque the collective carries when the collective
-    // moves; the flags of the added methods are checked here.)
-    if k == 0 || !(request.iter().all(|x| x.is_finite()) && T::lit(u_t).is_finite()) {
+    if !(request.iter().all(|x| x.is_finite()) && T::lit(u_t).is_finite()) {
         return Ok(());
     }
     let tol = T::lit(1e-9f64.max(T::default_epsilon().to_f64() * 1e4)) * hi * T::lit(N as f64);

@@ -29,8 +29,7 @@ fn above_the_top_of_the_range_the_collective_gives_way_and_the_torque_is_kept() 
     // Rotor 1 out: n = (0, 1/9, 1/6, 5/18, 5/18, 1/6), carrying u_ψ = u_T/3.
     // Asking for exactly that yaw leaves no torque to allocate. At u_T =
     // 6.48e7 rotors 4 and 5 would need 5/18·u_T = 1.8e7 > ω_max² = 1.6e7, so
-    // the collective (not yaw, which is not asked to change) gives way, to the
-    // largest that fits: c = 18/5·ω_max² = 5.76e7, ω² = c·n.
+    // the collective gives way (yaw is not scaled), to the largest that fits: c = 18/5·ω_max² = 5.76e7, ω² = c·n.
     let mx = hexa_x_rotor_1_out();
     let u_t = 6.48e7;
     let a = mx.allocate(u_t, &Vector3::new(0.0, 0.0, u_t / 3.0));
@@ -39,10 +38,13 @@ fn above_the_top_of_the_range_the_collective_gives_way_and_the_torque_is_kept() 
     for (got, share) in a.omega_sq.iter().zip(n) {
         assert!((got - c * share).abs() < 1e-6 * 1.6e7, "{:?}", a.omega_sq);
     }
-    assert!(a.thrust_limited, "{a:?}");
-    assert!(!a.yaw_limited && !a.roll_pitch_limited, "{a:?}");
     assert!((a.u_t - c).abs() < 1e-6 * c, "{}", a.u_t);
-    // The torque the shares carry at c: yaw c/3, no roll or pitch.
+    // The torque the shares carry at c: yaw c/3, no roll or pitch. Yaw is
+    // therefore short of the u_T/3 asked, and its flag says so with thrust's.
+    assert!(
+        a.thrust_limited && a.yaw_limited && !a.roll_pitch_limited,
+        "{a:?}"
+    );
     assert!(
         (a.u - Vector3::new(0.0, 0.0, c / 3.0)).abs().max() < 1.0,
         "{}",
