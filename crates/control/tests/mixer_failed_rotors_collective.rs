@@ -3,7 +3,7 @@
 //! hand in `mixer_failed_rotors.rs`) yaw first while roll and pitch fit at the
 //! requested collective, the collective otherwise; intact, the collective.
 
-use hexadob_control::mixer::{Mixer, MixerLimits, RotorGeometry};
+use hexadob_control::mixer::{effectiveness, Mixer, MixerLimits, RotorGeometry};
 use nalgebra::Vector3;
 
 /// PX4's hexa-X: 90° CW, −90° CCW, −30° CW, 150° CCW, 30° CCW, −150° CW.
@@ -136,4 +136,47 @@ fn the_yaw_scale_set_by_one_rotor_is_the_one_the_later_rotors_are_checked_at() {
         a.u
     );
     assert_eq!(a.saturated_rotors, 0b10_0110);
+}
+
+#[test]
+fn a_collective_moved_by_a_little_flags_the_yaw_it_carried() {
+    // The case above with u_T just 1.5 above the largest collective that fits
+    // (c = 5.76e7): the collective's yaw falls short of the u_T/3 asked by
+    // (u_T − c)/3 = 0.5, far below any torque of interest but far above
+    // rounding (~1e-6 here), and the flag says so.
+    let mx = hexa_x_rotor_1_out();
+    let u_t = 5.76e7 + 1.5;
+    let a = mx.allocate(u_t, &Vector3::new(0.0, 0.0, u_t / 3.0));
+    assert!(((u_t / 3.0 - a.u[2]) - 0.5).abs() < 1e-3, "{}", a.u);
+    assert!(
+        a.thrust_limited && a.yaw_limited && !a.roll_pitch_limited,
+        "{a:?}"
+    );
+}
+
+#[test]
+fn a_shortfall_within_rounding_of_the_scaled_matrix_is_not_flagged() {
+    // The same airframe given as 4·M: the tolerance on a delivered torque is
+    // 64·N·ε·max|M|·(ω_max² + |u_T|), here 8.4e-5. A yaw shortfall of 2e-5
+    // (the collective 6e-5 above its largest, c = 4·5.76e7) is within it;
+    // scaling the tolerance by 1/max|M| instead (5.2e-6) would flag it.
+    let m = effectiveness(&RotorGeometry::<f64, 6> {
+        angle_rad: [90f64, -90.0, -30.0, 150.0, 30.0, -150.0].map(f64::to_radians),
+        arm_ratio: [1.0; 6],
+        spin: [-1.0, 1.0, -1.0, 1.0, 1.0, -1.0],
+    }) * 4.0;
+    let limits = MixerLimits {
+        speed_min_rad_s: 1000.0,
+        speed_max_rad_s: 4000.0,
+    };
+    let mut mx = Mixer::from_effectiveness(m, limits).unwrap();
+    mx.set_failed_rotors(0b1);
+    let u_t = 4.0 * 5.76e7 + 6e-5;
+    let a = mx.allocate(u_t, &Vector3::new(0.0, 0.0, u_t / 3.0));
+    let short = u_t / 3.0 - a.u[2];
+    assert!(short > 1e-5 && short < 3e-5, "{short}");
+    assert!(
+        a.thrust_limited && !a.yaw_limited && !a.roll_pitch_limited,
+        "{a:?}"
+    );
 }
